@@ -14,6 +14,7 @@
 //!   added to the SPH sums, where the mirrors already complete the kernel support.
 
 use crate::particles::Particles;
+use crate::vector::Vector;
 use serde::{Deserialize, Serialize};
 
 /// What happens at one face of the domain box.
@@ -25,11 +26,15 @@ pub enum FaceKind {
     Open,
     /// Mirror plane with the normal velocity reversed (symmetry plane).
     Symmetry,
-    /// Mirror plane with the full velocity reversed.
+    /// Mirror plane with the full velocity reversed (the paper's "opposite velocities" of
+    /// section 4.5; no repulsion).
     NoSlip,
-    /// Rigid wall of the paper (section 4.5): type-II mirror particles with opposite
-    /// velocities plus the type-I repulsive force of [`wall_repulsion`]; a particle found
-    /// beyond it stops the run.
+    /// Rigid wall (paper section 4.5, REFERENCE.md section 5): type-II mirror particles with
+    /// the mirrored velocity (normal component reversed: the inviscid, slip wall, whose
+    /// mirror system conserves energy exactly; reversing the tangential component too, as
+    /// `no_slip` does, feeds energy into a chamber through the one-sided ghost pairs) plus
+    /// the type-I repulsive force of [`wall_repulsion`]; a particle found beyond it stops
+    /// the run.
     Wall,
 }
 
@@ -70,10 +75,10 @@ pub fn build_ghosts<const D: usize>(p: &mut Particles<D>, planes: &[Plane], reac
                 x[pl.axis] = 2.0 * pl.pos - x[pl.axis];
                 let mut v = p.v[i];
                 match pl.kind {
-                    FaceKind::Symmetry => v[pl.axis] = -v[pl.axis],
+                    FaceKind::Symmetry | FaceKind::Wall => v[pl.axis] = -v[pl.axis],
                     // opposite of the real particle's velocity, also for a corner ghost
                     // (reversing the intermediate ghost's again would restore +v)
-                    FaceKind::NoSlip | FaceKind::Wall => {
+                    FaceKind::NoSlip => {
                         let src = if i < p.n_real { i } else { p.src[i] as usize };
                         v = p.v[src];
                         v.iter_mut().for_each(|c| *c = -*c);
@@ -128,7 +133,11 @@ pub fn escaped<const D: usize>(p: &Particles<D>, planes: &[Plane]) -> Option<(us
 /// Puts back a real particle that crossed a symmetry or no-slip mirror plane (legitimate
 /// by symmetry) by reflecting its position and normal velocity. Returns how many were
 /// reflected. Walls are not handled here: crossing a wall is an error ([`escaped`]).
-pub fn reflect_crossings<const D: usize>(p: &mut Particles<D>, planes: &[Plane]) -> usize {
+pub fn reflect_crossings<const D: usize>(
+    p: &mut Particles<D>,
+    v_half: &mut [Vector<D>],
+    planes: &[Plane],
+) -> usize {
     let mut n = 0;
     for pl in planes
         .iter()
@@ -138,6 +147,10 @@ pub fn reflect_crossings<const D: usize>(p: &mut Particles<D>, planes: &[Plane])
             if pl.depth(p.x[i][pl.axis]) < 0.0 {
                 p.x[i][pl.axis] = 2.0 * pl.pos - p.x[i][pl.axis];
                 p.v[i][pl.axis] = -p.v[i][pl.axis];
+                // the closing kick starts from the half-step velocity: flip it too
+                if let Some(vh) = v_half.get_mut(i) {
+                    vh[pl.axis] = -vh[pl.axis];
+                }
                 n += 1;
             }
         }
@@ -199,9 +212,19 @@ mod tests {
     #[test]
     fn no_slip_corner_ghost_has_the_opposite_velocity() {
         let mut p = Particles::from_seeds(&[seed([0.05, 0.05], [1.0, 2.0])], &[]);
-        let planes = corner(FaceKind::Wall);
+        let planes = corner(FaceKind::NoSlip);
         assert_eq!(build_ghosts(&mut p, &planes, 0.2), 3);
         assert!(p.v[1..].iter().all(|v| *v == [-1.0, -2.0]));
+    }
+
+    #[test]
+    fn wall_ghosts_are_the_symmetry_mirror_images() {
+        let ghosts = |kind| {
+            let mut p = Particles::from_seeds(&[seed([0.05, 0.05], [1.0, 2.0])], &[]);
+            build_ghosts(&mut p, &corner(kind), 0.2);
+            (p.x[1..].to_vec(), p.v[1..].to_vec())
+        };
+        assert_eq!(ghosts(FaceKind::Wall), ghosts(FaceKind::Symmetry));
     }
 
     #[test]

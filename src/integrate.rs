@@ -16,7 +16,7 @@ use crate::material::Material;
 use crate::neighbors::{self, Grid, NeighbourList};
 use crate::particles::Particles;
 use crate::smoothing::{self, SmoothingMode, SmoothingParams};
-use crate::sph::{self, DensityMode, Rates, SchemeParams};
+use crate::sph::{self, Rates, SchemeParams};
 use crate::vector::{norm2, Vector};
 use serde::{Deserialize, Serialize};
 
@@ -58,6 +58,9 @@ pub struct Counters {
     pub e_clipped: u64,
     /// Particle updates whose pressure was clipped by a cavitation cut-off.
     pub p_clipped: u64,
+    /// Hybrid density: particle updates given the same-material summation density
+    /// (interior particles, and interface particles whose continuity density fell below it).
+    pub rho_resummed: u64,
 }
 
 /// A simulation that went unphysical: where and when.
@@ -90,6 +93,8 @@ pub struct Simulation<const D: usize> {
     pub step: u64,
     /// Last step size, s.
     pub dt: f64,
+    /// The particle and the criterion that set the stable step of the last step.
+    pub dt_limiter: (usize, &'static str),
     pub counters: Counters,
     /// Rates of the real particles at the current state.
     pub rates: Vec<Rates<D>>,
@@ -106,6 +111,13 @@ pub struct Simulation<const D: usize> {
     v_half: Vec<Vector<D>>,
     rho_half: Vec<f64>,
     e_half: Vec<f64>,
+    /// Smallest stable step of the particles under the wall repulsion, s, and which.
+    wall_dt: (f64, usize),
+    /// Constant range `r0` (m) of the wall repulsion per real particle, and its `D`, m^2/s^2.
+    wall_r0: Vec<f64>,
+    wall_d: f64,
+    /// Summation targets of the hybrid density at the current positions.
+    hybrid: Vec<(f64, bool)>,
     evaluated: bool,
     dt_first: f64,
 }
@@ -133,6 +145,7 @@ impl<const D: usize> Simulation<D> {
             t: 0.0,
             step: 0,
             dt: 0.0,
+            dt_limiter: (0, "none"),
             counters: Counters::default(),
             rates: Vec::new(),
             grid: Grid::default(),
@@ -144,6 +157,10 @@ impl<const D: usize> Simulation<D> {
             v_half: Vec::new(),
             rho_half: Vec::new(),
             e_half: Vec::new(),
+            hybrid: Vec::new(),
+            wall_dt: (f64::INFINITY, 0),
+            wall_r0: Vec::new(),
+            wall_d: 0.0,
             evaluated: false,
             dt_first: 0.0,
         }
@@ -201,10 +218,16 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Adds the type-I wall force (crate::boundary::wall_repulsion) to the real particles'
-    /// accelerations. `r0 = h/3`, a little less than half the particle spacing (h is about
-    /// 1.3 spacings), so a lattice whose first layer sits half a spacing from the wall feels
-    /// nothing at rest; `D` is the largest `|v|^2 + c^2` among the real particles.
+    /// accelerations. The force must be conservative, or a chamber gains energy at every
+    /// wall reflection (measured: +50 % in 250 us with `r0 = h/3` and `D` the running
+    /// maximum of `|v|^2 + c^2`), so both parameters are constants: `r0_i = h_i(0)/6` (the
+    /// mirrors carry the wall pressure; the repulsion is a last barrier that lets the first
+    /// layer compress to a third of its initial spacing from the wall) and `D` the square of
+    /// the largest detonation velocity (else of the largest initial sound speed, at least
+    /// 1 m/s). The step resolves the force with the distance to the wall ("wall repulsion"
+    /// in the step limiter).
     fn apply_wall_repulsion(&mut self) {
+        self.wall_dt = (f64::INFINITY, 0);
         if !self
             .planes
             .iter()
@@ -213,9 +236,17 @@ impl<const D: usize> Simulation<D> {
             return;
         }
         let p = &self.particles;
-        let d_coef = (0..p.n_real)
-            .map(|i| norm2(&p.v[i]) + p.c[i] * p.c[i])
-            .fold(0.0, f64::max);
+        if self.wall_r0.len() != p.n_real {
+            self.wall_r0 = p.h[..p.n_real].iter().map(|h| h / 6.0).collect();
+            let det = self
+                .materials
+                .iter()
+                .filter_map(|m| m.explosive.map(|e| e.velocity))
+                .fold(0.0, f64::max);
+            let c0 = p.c[..p.n_real].iter().cloned().fold(1.0, f64::max);
+            self.wall_d = if det > 0.0 { det * det } else { c0 * c0 };
+        }
+        let xi = self.stepping.courant;
         for pl in self
             .planes
             .iter()
@@ -223,8 +254,19 @@ impl<const D: usize> Simulation<D> {
         {
             for i in 0..p.n_real {
                 let r = pl.depth(p.x[i][pl.axis]);
-                let a = boundary::wall_repulsion(r, p.h[i] / 3.0, d_coef);
+                let a = boundary::wall_repulsion(r, self.wall_r0[i], self.wall_d);
                 if a != 0.0 {
+                    // the repulsion is stiff (r^-13): resolve it in time with the distance to
+                    // the wall instead of h, and let no step carry the particle past it
+                    let vn = p.v[i][pl.axis].abs();
+                    let dt = (xi * (r / a).sqrt()).min(if vn > 0.0 {
+                        xi * r / vn
+                    } else {
+                        f64::INFINITY
+                    });
+                    if dt < self.wall_dt.0 {
+                        self.wall_dt = (dt, i);
+                    }
                     // the force points into the fluid
                     self.rates[i].dv[pl.axis] += if pl.upper { -a } else { a };
                 }
@@ -331,7 +373,7 @@ impl<const D: usize> Simulation<D> {
         boundary::build_ghosts(&mut self.particles, &self.planes, reach);
         let cell = neighbors::cell_size(&self.particles.h);
         self.grid.rebuild(&self.particles.x, cell);
-        let summation = self.scheme.density == DensityMode::Summation;
+        let summation = self.scheme.density.is_summation();
         match self.smoothing.mode {
             SmoothingMode::Adaptive => {
                 let hits = smoothing::correct(
@@ -347,7 +389,11 @@ impl<const D: usize> Simulation<D> {
                 for _ in 0..if summation { 2 } else { 1 } {
                     if summation {
                         self.refresh_neighbours();
-                        sph::summation_density(&mut self.particles, &self.neighbours);
+                        sph::sum_density(
+                            self.scheme.density,
+                            &mut self.particles,
+                            &self.neighbours,
+                        );
                     }
                     let hits =
                         smoothing::from_density(&mut self.particles, &self.h_old, &self.smoothing);
@@ -361,9 +407,15 @@ impl<const D: usize> Simulation<D> {
             && self.scheme.reinit_every > 0
             && self.step > 0
             && self.step.is_multiple_of(self.scheme.reinit_every);
-        if summation || reinit {
-            if summation {
-                sph::summation_density(&mut self.particles, &self.neighbours);
+        let hybrid = self.scheme.density == sph::DensityMode::Hybrid;
+        if summation || reinit || hybrid {
+            if hybrid {
+                self.hybrid = sph::hybrid_targets(&self.particles, &self.neighbours);
+                let n = self.particles.n_real;
+                let changed = sph::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
+                self.counters.rho_resummed += changed as u64;
+            } else if summation {
+                sph::sum_density(self.scheme.density, &mut self.particles, &self.neighbours);
             } else {
                 sph::shepard_density(&mut self.particles, &self.neighbours);
             }
@@ -445,6 +497,7 @@ impl<const D: usize> Simulation<D> {
                 }
             }
         }
+        take(self.wall_dt.0, self.wall_dt.1, "wall repulsion");
         if self.stepping.dt_max > 0.0 && self.stepping.dt_max < best.0 {
             best = (self.stepping.dt_max, 0, "dt_max");
         }
@@ -473,6 +526,7 @@ impl<const D: usize> Simulation<D> {
             ));
         }
         let dt = dt_stable.min(dt_limit);
+        self.dt_limiter = (who, why);
         let n = self.particles.n_real;
         let p = &mut self.particles;
         let half = 0.5 * dt;
@@ -499,7 +553,8 @@ impl<const D: usize> Simulation<D> {
             let rates = &self.rates;
             smoothing::predict(p, |i| rates[i].dln_rho_planar, dt);
         }
-        self.counters.plane_reflections += boundary::reflect_crossings(p, &self.planes) as u64;
+        self.counters.plane_reflections +=
+            boundary::reflect_crossings(p, &mut self.v_half, &self.planes) as u64;
         if let Some((i, pl)) = boundary::escaped(p, &self.planes) {
             return Err(self.unphysical(
                 i,
@@ -522,7 +577,7 @@ impl<const D: usize> Simulation<D> {
         // has just computed it at x(n+1), and it must not be overwritten by the
         // continuity-integrated value (which would make the summation density a mere
         // diagnostic of each evaluation while the state drifts by eq. (17a)).
-        let integrate_rho = self.scheme.density != DensityMode::Summation;
+        let integrate_rho = !self.scheme.density.is_summation();
         for i in 0..n {
             let r = &self.rates[i];
             for k in 0..D {
@@ -538,6 +593,10 @@ impl<const D: usize> Simulation<D> {
             }
         }
         self.counters.e_clipped += clipped;
+        if self.scheme.density == sph::DensityMode::Hybrid {
+            // the closing kick must not undo the summation bound of the evaluation at x(n+1)
+            sph::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
+        }
         self.check()?;
         Ok(dt)
     }

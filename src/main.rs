@@ -54,6 +54,31 @@ enum Cmd {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },
+    /// Run a case over a list or range of values of one key (in parallel) and tabulate
+    /// every measured quantity, normalised to a reference run.
+    ///
+    /// Example: `blastsph sweep chamber-contact --param chamber.water=0.4,0.8,1.0,1.4,1.8
+    /// --reference chamber.water=0`
+    Sweep {
+        /// Built-in case name or case file.
+        case: String,
+        /// `KEY=v1,v2,...` or `KEY=start:stop:step` (inclusive).
+        #[arg(long)]
+        param: String,
+        /// Overrides of the reference run every value is normalised to (e.g.
+        /// `chamber.water=0`); repeatable. Without it nothing is normalised.
+        #[arg(long = "reference", value_name = "KEY=VALUE")]
+        reference: Vec<String>,
+        /// Overrides applied to every run, e.g. `--set chamber.cells=50` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Runs at a time (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Output folder (default runs/sweep-CASE).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Measure throughput on 2D lattices (particle-steps/s, pair interactions/s).
     Bench {
         /// Particle counts to measure.
@@ -160,6 +185,67 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             Ok(())
         }
         Cmd::Bench { n, steps } => blastsph::bench::print_lattice_bench(&n, steps),
+        Cmd::Sweep {
+            case,
+            param,
+            reference,
+            set,
+            jobs,
+            out,
+        } => {
+            let src = CaseSource::resolve(&case)?;
+            let c = src.parse(&set)?;
+            let (key, values) =
+                blastsph::study::parse_values(&param).map_err(anyhow::Error::msg)?;
+            let mut points = Vec::new();
+            if !reference.is_empty() {
+                let mut o = set.clone();
+                o.extend(reference.iter().cloned());
+                points.push(blastsph::study::Point {
+                    label: format!("reference {}", reference.join(" ")),
+                    overrides: o,
+                });
+            }
+            for v in &values {
+                let mut o = set.clone();
+                o.push(format!("{key}={v}"));
+                points.push(blastsph::study::Point {
+                    label: format!("{key}={v}"),
+                    overrides: o,
+                });
+            }
+            let cores = rayon::current_num_threads();
+            let jobs = jobs.unwrap_or(cores).clamp(1, points.len());
+            let threads = (cores / jobs).max(1);
+            let out = out.unwrap_or_else(|| blastsph::study::default_out(&c.name));
+            eprintln!(
+                "sweep of {}: {} runs, {jobs} at a time with {threads} thread(s) each, into {}",
+                c.name,
+                points.len(),
+                out.display()
+            );
+            let sums = blastsph::study::run_all(&src, &points, &out, jobs, threads)?;
+            let (refs, rest) = if reference.is_empty() {
+                (None, &sums[..])
+            } else {
+                (Some(&sums[0]), &sums[1..])
+            };
+            let pts = &points[points.len() - rest.len()..];
+            let mut table = blastsph::study::table(pts, rest, refs);
+            if let Some(r) = refs {
+                // the reference itself as the first row (ratios 1)
+                let t0 = blastsph::study::table(&points[..1], &sums[..1], Some(r));
+                table.rows.insert(0, t0.rows[0].clone());
+            }
+            let md = table.write(&out, "sweep")?;
+            println!("{md}");
+            println!(
+                "tables: {} and {}",
+                out.join("sweep.csv").display(),
+                out.join("sweep.md").display()
+            );
+            Ok(())
+        }
     }
 }
 

@@ -1,6 +1,7 @@
 //! The job: runs a built case to its end time with gauges, snapshots, progress reports and
 //! the summary, and keeps what it had when the simulation goes unphysical.
 
+use crate::analysis::equilibrium;
 use crate::case::Built;
 use crate::integrate::{Simulation, Unphysical};
 use crate::output;
@@ -162,11 +163,21 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
         })
         .collect();
     let mut pvd: Vec<(f64, String)> = Vec::new();
-    let mut history = vec![history_row(&sim)];
+    let mut history = vec![history_row(&sim, &names)];
     let mut next_out = 0usize;
     let mut particle_steps: u64 = 0;
     let mut pair_count: u64 = 0;
     let mut error = None;
+    // closed chambers: watch the gas pressure settle (crate::analysis::equilibrium)
+    let settling = case
+        .equilibrium
+        .or_else(|| case.chamber.as_ref().map(|_| Default::default()));
+    let mut monitor = settling.map(equilibrium::Monitor::new);
+    let gas: Vec<bool> = sim.materials.iter().map(|m| m.eos.is_gas()).collect();
+    if let Some(m) = &mut monitor {
+        let (pb, s) = gas_pressure(&sim, &gas);
+        m.push(sim.t, pb, s);
+    }
     while next_out < output_times.len() {
         let target = output_times[next_out];
         if sim.step >= case.time.max_steps {
@@ -196,7 +207,7 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
                 break;
             }
         }
-        history.push(history_row(&sim));
+        history.push(history_row(&sim, &names));
         particle_steps += sim.particles.n_real as u64;
         pair_count += sim.pairs;
         times.push(sim.t);
@@ -204,7 +215,12 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
             tr.p.push(sample(&sim, x));
         }
         progress.update(sim.step, sim.t);
-        if sim.t >= target * (1.0 - 1e-12) - 1e-300 {
+        let mut settled_now = false;
+        if let Some(m) = &mut monitor {
+            let (pb, s) = gas_pressure(&sim, &gas);
+            settled_now = m.push(sim.t, pb, s) && m.params.stop;
+        }
+        if settled_now || sim.t >= target * (1.0 - 1e-12) - 1e-300 {
             if D == 1 {
                 write_profile(
                     &opts.out.join(format!("profile_{next_out:04}.csv")),
@@ -219,6 +235,9 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
                 output::write_pvd(&opts.out.join(format!("{}.pvd", case.name)), &pvd)?;
             }
             next_out += 1;
+        }
+        if settled_now {
+            break;
         }
     }
     progress.finish();
@@ -264,9 +283,43 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
             "peak_p": finite_or_null(g.peak()),
             "arrival_t": g.arrival(&times),
         })).collect::<Vec<_>>(),
+        "escaped_particles": escaped_particles(&sim, &case.domain),
         "output_folder": opts.out.display().to_string(),
     });
     let mut summary = summary;
+    if let Some(m) = &monitor {
+        let eq = m.result();
+        summary["equilibrium_p"] = json!(eq.map(|e| finite_or_null(e.p)));
+        summary["equilibrium"] = json!({
+            "p": eq.map(|e| finite_or_null(e.p)),
+            "t": eq.map(|e| e.t),
+            "settled": eq.is_some_and(|e| e.settled),
+            "spread": eq.map(|e| finite_or_null(e.spread)),
+            "window": m.params.window,
+            "tolerance": m.params.tolerance,
+            "definition": "window mean of the volume-averaged gas pressure once, over the \
+                trailing window, its relative spatial spread and its variation stay within the tolerance",
+        });
+        // REFERENCE.md section 4: without water, 0.3 E/A <= p_eq <= 0.4 E/A
+        let only_gas = names
+            .iter()
+            .zip(sim.mass_by_material())
+            .zip(&gas)
+            .all(|((_, m), &g)| g || m == 0.0);
+        if only_gas {
+            let area: f64 = (0..D)
+                .map(|k| case.domain.max[k] - case.domain.min[k])
+                .product();
+            let (lo, hi) = equilibrium::energy_bracket(energy0, area);
+            let p = eq.map_or(f64::NAN, |e| e.p);
+            summary["equilibrium"]["energy_bracket"] = json!({
+                "low": lo,
+                "high": hi,
+                "within": p >= lo && p <= hi,
+            });
+        }
+        write_equilibrium_csv(&opts.out.join("equilibrium.csv"), m.samples())?;
+    }
     if let Some(r) = &case.reference {
         let peaks: Vec<crate::verify::GaugePeak> = traces
             .iter()
@@ -322,19 +375,76 @@ fn write_cole_csv(path: &Path, rows: &serde_json::Value) -> std::io::Result<()> 
     })
 }
 
-/// (t, kinetic, internal, total energy, burnt fraction) of the current state.
-fn history_row<const D: usize>(sim: &Simulation<D>) -> [f64; 5] {
-    let (k, i) = sim.energies();
-    let b = crate::detonation::burnt_fraction(&sim.particles, sim.t).unwrap_or(f64::NAN);
-    [sim.t, k, i, k + i, b]
+/// Volume-averaged gas pressure and its relative spread over the gas particles (see
+/// [`equilibrium`]); `gas[m]` says whether material `m` is a gas.
+fn gas_pressure<const D: usize>(sim: &Simulation<D>, gas: &[bool]) -> (f64, f64) {
+    let p = &sim.particles;
+    equilibrium::volume_average(
+        (0..p.n_real)
+            .filter(|&i| gas[p.mat[i] as usize])
+            .map(|i| (p.m[i] / p.rho[i], p.p[i])),
+    )
 }
 
-fn write_history(path: &Path, rows: &[[f64; 5]]) -> std::io::Result<()> {
+/// Real particles outside the domain box (a wall crossing also stops the run).
+fn escaped_particles<const D: usize>(sim: &Simulation<D>, domain: &crate::case::Domain) -> usize {
+    let p = &sim.particles;
+    (0..p.n_real)
+        .filter(|&i| (0..D).any(|k| !(p.x[i][k] >= domain.min[k] && p.x[i][k] <= domain.max[k])))
+        .count()
+}
+
+/// `equilibrium.csv`: t, volume-averaged gas pressure, relative spread.
+fn write_equilibrium_csv(path: &Path, s: &[(f64, f64, f64)]) -> std::io::Result<()> {
     use std::io::Write;
     output::write_atomic(path, |w| {
-        writeln!(w, "t,kinetic,internal,total,burnt_fraction")?;
+        writeln!(w, "t,p_gas,spread")?;
+        for r in s {
+            writeln!(w, "{:e},{:e},{:e}", r.0, r.1, r.2)?;
+        }
+        Ok(())
+    })
+}
+
+/// One row of history.csv: time, energies, burnt fraction and what limited the step.
+struct HistoryRow {
+    /// (t, dt, kinetic, internal, total energy, burnt fraction).
+    values: [f64; 6],
+    /// The criterion that set the stable step and the material of the particle it came from.
+    limiter: (&'static str, String),
+}
+
+fn history_row<const D: usize>(sim: &Simulation<D>, names: &[String]) -> HistoryRow {
+    let (k, i) = sim.energies();
+    let b = crate::detonation::burnt_fraction(&sim.particles, sim.t).unwrap_or(f64::NAN);
+    let (who, why) = sim.dt_limiter;
+    let mat = sim
+        .particles
+        .mat
+        .get(who)
+        .and_then(|&m| names.get(m as usize))
+        .cloned()
+        .unwrap_or_default();
+    HistoryRow {
+        values: [sim.t, sim.dt, k, i, k + i, b],
+        limiter: (why, mat),
+    }
+}
+
+fn write_history(path: &Path, rows: &[HistoryRow]) -> std::io::Result<()> {
+    use std::io::Write;
+    output::write_atomic(path, |w| {
+        writeln!(
+            w,
+            "t,dt,kinetic,internal,total,burnt_fraction,dt_limited_by,dt_limiting_material"
+        )?;
         for r in rows {
-            writeln!(w, "{:e},{:e},{:e},{:e},{:e}", r[0], r[1], r[2], r[3], r[4])?;
+            let v = &r.values;
+            writeln!(
+                w,
+                "{:e},{:e},{:e},{:e},{:e},{:e},{},{}",
+                v[0], v[1], v[2], v[3], v[4], v[5], r.limiter.0, r.limiter.1
+            )?;
         }
         Ok(())
     })

@@ -18,6 +18,32 @@ pub enum DensityMode {
     /// Summation density, eq. (9) with f = rho, over neighbours of the same material only
     /// (summing over all materials smears 1000:1 interfaces; REFERENCE.md section 7).
     Summation,
+    /// Number-density summation over all neighbours, `rho_i = m_i sum_j W_ij` (Hu & Adams
+    /// 2006, J. Comput. Phys. 213; Ott & Schnetter 2003): the kernel sum counts particles,
+    /// not mass, so an interface between equal-volume particles of 1630:1 mass stays
+    /// sharp, and unlike the continuity density it is always consistent with the particle
+    /// distribution (an expanding, nearly empty products core cannot run to zero density
+    /// while its particles still fill the kernel). Its thermodynamic partners are
+    /// [`MomentumForm::Volume`] and [`EnergyForm::OwnPressure`].
+    Number,
+    /// Continuity density (eq. 17a, in the chosen [`ContinuityForm`]) at and near material
+    /// interfaces, replaced every step by the summation density (eq. 9) over the same
+    /// material wherever all of a particle's neighbours are of its own material, and never
+    /// below that summation density at an interface (where it covers only part of the
+    /// kernel, so it is a lower bound: an outer products particle racing ahead of the rest
+    /// into light air otherwise sees its continuity density fall to zero). Keeps 1000:1 interfaces sharp (and a
+    /// light particle among heavy ones keeps its own small volume) while the interior of
+    /// each material stays consistent with the particle distribution: the continuity
+    /// density alone lets the nearly empty, expanding products core of a chamber run to
+    /// zero density (its rate sum cannot follow the expansion, see the Sedov cases).
+    Hybrid,
+}
+
+impl DensityMode {
+    /// Whether the density is a kernel sum over the positions (not integrated in time).
+    pub fn is_summation(self) -> bool {
+        matches!(self, DensityMode::Summation | DensityMode::Number)
+    }
 }
 
 /// Form of the continuity equation.
@@ -34,6 +60,14 @@ pub enum ContinuityForm {
     /// pressure work its density does not see (the cavitated water at the undex-sphere
     /// bubble wall stores it at p = 0 and runs away).
     Volume,
+    /// The paper's form between particles of the same material and the volume form across
+    /// material interfaces: `Drho_i/Dt = sum_{j same} m_j v_ij . grad_i W_ij + rho_i
+    /// sum_{j other} (m_j/rho_j) v_ij . grad_i W_ij`. Within a material the rate does not
+    /// depend on the neighbours' densities (the volume form's feedback lets a strongly
+    /// expanding products core run to zero density), across an interface an air particle
+    /// beside TNT no longer receives a rate 1630 times too big (REFERENCE.md section 7).
+    /// Its thermodynamic partners are [`MomentumForm::Mixed`] and [`EnergyForm::OwnPressure`].
+    Mixed,
 }
 
 /// Form of the pressure term in the momentum and energy equations.
@@ -44,6 +78,17 @@ pub enum MomentumForm {
     Paper,
     /// `(p_i + p_j)/(rho_i rho_j)`, often more robust at large density ratios.
     Symmetric,
+    /// Hu & Adams (2006) volume form, `Dv_i/Dt = -(1/m_i) sum_j (p_i V_i^2 + p_j V_j^2)
+    /// grad_i W_ij` with `V = m/rho`: the exact Lagrangian partner of the number density
+    /// [`DensityMode::Number`] (with [`EnergyForm::OwnPressure`] the pressure work of
+    /// particle i is `p_i V_i^2/m_i sum_j v_ij . grad_i W_ij = p_i/rho_i^2 Drho_i/Dt`).
+    Volume,
+    /// The partner of [`ContinuityForm::Mixed`]: the paper's `p_i/rho_i^2 + p_j/rho_j^2`
+    /// between particles of the same material, `(p_i + p_j)/(rho_i rho_j)` across material
+    /// interfaces. With [`EnergyForm::OwnPressure`] (pressure work `p_i/rho_i^2` times the
+    /// particle's own continuity rate, pair by pair) total energy is conserved exactly and
+    /// each particle's pressure work is `p dV` of its integrated density.
+    Mixed,
 }
 
 /// Form of the energy equation.
@@ -234,14 +279,19 @@ fn pressure_terms<const D: usize>(
 ) {
     out.clear();
     match (prm.momentum, geo) {
-        (MomentumForm::Paper, None) => {
+        (MomentumForm::Paper | MomentumForm::Mixed, None) => {
             out.extend(p.p.iter().zip(&p.rho).map(|(&pp, &r)| pp / (r * r)))
         }
-        (MomentumForm::Paper, Some(g)) => out.extend((0..p.len()).map(|i| {
+        (MomentumForm::Paper | MomentumForm::Mixed, Some(g)) => out.extend((0..p.len()).map(|i| {
             let r = p.rho[i] * g.g[i];
             p.p[i] / (r * r)
         })),
         (MomentumForm::Symmetric, _) => out.extend_from_slice(&p.p),
+        // p V^2 = p m^2 / rho^2 (no quasi-1D geometry: rejected by the case checks)
+        (MomentumForm::Volume, _) => out.extend((0..p.len()).map(|i| {
+            let v = p.m[i] / p.rho[i];
+            p.p[i] * v * v
+        })),
     }
 }
 
@@ -285,6 +335,9 @@ fn rates_of<const D: usize>(
     let mut acc = Rates::<D>::default();
     let mut sum_vol = 0.0; // sum_j (m_j/rho_j) v_ij . grad W
     let mut sum_mass = 0.0; // sum_j m_j v_ij . grad W
+    let mut sum_num = 0.0; // sum_j v_ij . grad W
+    let mut sum_mixed = 0.0; // mass form within the material, volume form across
+    let mati = p.mat[i];
     let mut de = 0.0;
     let mut vrel2 = 0.0;
     for &j in nl.of(i) {
@@ -318,6 +371,19 @@ fn rates_of<const D: usize>(
                 let inv = 1.0 / (rhoi * rhoj);
                 ((pti + pt[j]) * inv, pti * inv)
             }
+            MomentumForm::Volume => {
+                let inv = 1.0 / (p.m[i] * mj);
+                ((pti + pt[j]) * inv, pti * inv)
+            }
+            MomentumForm::Mixed => {
+                if p.mat[j] == mati {
+                    (pti + pt[j], pti)
+                } else {
+                    // (p_i + p_j)/(rho_i rho_j) from pt = p/rho^2
+                    let (a, b) = (rhoi / rhoj, rhoj / rhoi);
+                    (pti * a + pt[j] * b, pti * a)
+                }
+            }
         };
         let f = mj * (press + pi_ij) * g;
         for k in 0..D {
@@ -329,6 +395,12 @@ fn rates_of<const D: usize>(
             EnergyForm::OwnPressure => mj * (own + 0.5 * pi_ij) * vgw,
         };
         sum_mass += mj * vgw;
+        sum_num += vgw;
+        sum_mixed += if p.mat[j] == mati {
+            mj * vgw
+        } else {
+            rhoi * mj / rhoj * vgw
+        };
         sum_vol += mj / rhoj * vgw;
         if mu > acc.mu_max {
             acc.mu_max = mu;
@@ -342,9 +414,12 @@ fn rates_of<const D: usize>(
     acc.de = de;
     acc.v_rel_max = vrel2.sqrt();
     acc.divv = -sum_vol;
-    acc.drho = match prm.continuity {
-        ContinuityForm::Paper => sum_mass,
-        ContinuityForm::Volume => rhoi * sum_vol,
+    acc.drho = match (prm.density, prm.continuity) {
+        // the rate of the number density m_i sum_j W_ij itself (drives h and the step)
+        (DensityMode::Number, _) => p.m[i] * sum_num,
+        (_, ContinuityForm::Paper) => sum_mass,
+        (_, ContinuityForm::Volume) => rhoi * sum_vol,
+        (_, ContinuityForm::Mixed) => sum_mixed,
     };
     // relative rate of the planar density, for the smoothing length (eq. 21)
     acc.dln_rho_planar = acc.drho / rhoi;
@@ -401,6 +476,80 @@ fn same_material_sums<const D: usize>(
         }
     }
     (num, den)
+}
+
+/// Number density, `rho_i = m_i sum_j W_ij` over particle `i` itself and all its
+/// neighbours (every material, ghosts included) with the symmetrised kernel (see
+/// [`DensityMode::Number`]). Writes real particles only.
+pub fn number_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList) {
+    let n = p.n_real;
+    let pr: &Particles<D> = p;
+    let rho: Vec<f64> = (0..n)
+        .into_par_iter()
+        .with_min_len(128)
+        .map(|i| {
+            let (xi, hi) = (pr.x[i], pr.h[i]);
+            let mut sum = kernel::w::<D>(0.0, hi);
+            for &j in nl.of(i) {
+                let j = j as usize;
+                let r = crate::vector::norm2(&crate::vector::sub(&xi, &pr.x[j])).sqrt();
+                sum += 0.5 * (kernel::w::<D>(r, hi) + kernel::w::<D>(r, pr.h[j]));
+            }
+            pr.m[i] * sum
+        })
+        .collect();
+    p.rho[..n].copy_from_slice(&rho);
+}
+
+/// The kernel-sum density of `mode` (no-op for the continuity density). Returns how many
+/// particles were given the summation density.
+pub fn sum_density<const D: usize>(
+    mode: DensityMode,
+    p: &mut Particles<D>,
+    nl: &NeighbourList,
+) -> usize {
+    match mode {
+        DensityMode::Continuity => 0,
+        DensityMode::Summation => {
+            summation_density(p, nl);
+            p.n_real
+        }
+        DensityMode::Number => {
+            number_density(p, nl);
+            p.n_real
+        }
+        DensityMode::Hybrid => {
+            let t = hybrid_targets(p, nl);
+            apply_hybrid(&mut p.rho[..p.n_real], &t)
+        }
+    }
+}
+
+/// [`DensityMode::Hybrid`]: for every real particle, its same-material summation density
+/// and whether all of its neighbours are of its own material (interior).
+pub fn hybrid_targets<const D: usize>(p: &Particles<D>, nl: &NeighbourList) -> Vec<(f64, bool)> {
+    (0..p.n_real)
+        .into_par_iter()
+        .with_min_len(128)
+        .map(|i| {
+            let mi = p.mat[i];
+            let sum = same_material_sums(p, nl, i).0;
+            (sum, nl.of(i).iter().all(|&j| p.mat[j as usize] == mi))
+        })
+        .collect()
+}
+
+/// Applies [`hybrid_targets`]: the summation density in the interior, at least the
+/// summation density at interfaces. Returns how many densities were changed.
+pub fn apply_hybrid(rho: &mut [f64], targets: &[(f64, bool)]) -> usize {
+    let mut count = 0;
+    for (r, &(sum, interior)) in rho.iter_mut().zip(targets) {
+        if interior || sum > *r {
+            *r = sum;
+            count += 1;
+        }
+    }
+    count
 }
 
 /// Shepard-filtered density over neighbours of the same material (see

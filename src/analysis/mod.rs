@@ -10,6 +10,7 @@
 //!
 //! Everything here is plain `std` and independent of the rest of the crate.
 
+pub mod equilibrium;
 pub mod riemann;
 pub mod sedov;
 pub mod taylor;

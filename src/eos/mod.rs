@@ -103,6 +103,12 @@ impl EquationOfState for Eos {
 }
 
 impl Eos {
+    /// Whether the model is a gas (ideal gas or detonation products): the materials whose
+    /// pressure makes the chamber's equilibrium gas pressure.
+    pub fn is_gas(&self) -> bool {
+        matches!(self, Eos::IdealGas(_) | Eos::Jwl(_))
+    }
+
     /// The model's name, identical to its `type` tag in case files.
     pub fn name(&self) -> &'static str {
         match self {

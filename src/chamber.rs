@@ -1,0 +1,322 @@
+//! The paper's confined-chamber setups (sections 6-7, Fig. 6; REFERENCE.md section 4): a
+//! square TNT charge of half-thickness `a` at the centre of a rigid square chamber, modelled
+//! as a quarter with symmetry planes x = 0 and y = 0 and rigid walls at x = L and y = L,
+//! optionally surrounded by an air gap and a square water shield.
+//!
+//! A `[chamber]` table in a case file generates the domain, the regions (on one stretched
+//! tensor grid whose cell edges fall on every interface) and, unless the case gives its
+//! own, the paper's four gauges (Table 3). Every key can be swept with `--set chamber.KEY=`.
+
+use crate::boundary::FaceKind;
+use crate::case::{Domain, Gauge, Layout, Region, Shape};
+use crate::detonation::Detonation;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The chamber parameters. Lengths in m; the layer thicknesses in units of `charge`, as in
+/// the paper's figures.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ChamberSpec {
+    /// Quarter-chamber side L, m: the chamber is 2L x 2L with walls at x = L and y = L
+    /// (REFERENCE.md section 4: L = 0.5 m by default; the paper does not give it).
+    pub half_side: f64,
+    /// Half-thickness a of the square charge, m (paper: 0.025, a 0.05 m square).
+    pub charge: f64,
+    /// Air gap between the charge and the water, in units of `charge` (paper: 0 or 1).
+    pub gap: f64,
+    /// Water shield thickness, in units of `charge` (paper: 0.4-1.8; 0 = no water).
+    pub water: f64,
+    /// Cells per axis of the quarter (paper: 100).
+    pub cells: usize,
+    /// Growth factor of the cell width per cell away from the origin (paper: 1.01).
+    pub factor: f64,
+    /// Explosive material.
+    pub explosive: String,
+    /// Shield material (`water` = polynomial EOS of eqs. (7)-(8), `water_mg` = eq. (6)).
+    pub shield: String,
+    /// Surrounding gas.
+    pub gas: String,
+    /// Initiation: programmed burn from the origin (default) or instantaneous.
+    pub initiation: Initiation,
+    /// Boundary at x = L and y = L: `wall` (type-I repulsion plus mirrors, default),
+    /// `symmetry` (mirrors only: a frictionless rigid wall) or `no_slip`.
+    pub walls: FaceKind,
+}
+
+/// How the charge is initiated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Initiation {
+    /// Programmed burn from the centre of the charge (the origin).
+    Programmed,
+    /// The whole charge burns at t = 0.
+    Instantaneous,
+}
+
+impl Default for ChamberSpec {
+    fn default() -> Self {
+        ChamberSpec {
+            half_side: 0.5,
+            charge: 0.025,
+            gap: 0.0,
+            water: 0.0,
+            cells: 100,
+            factor: 1.01,
+            explosive: "tnt".into(),
+            shield: "water".into(),
+            gas: "air".into(),
+            initiation: Initiation::Programmed,
+            walls: FaceKind::Wall,
+        }
+    }
+}
+
+/// The paper's observation points (Table 3), m.
+pub const PAPER_GAUGES: [(&str, [f64; 2]); 4] = [
+    ("A (0, 0.1)", [0.0, 0.1]),
+    ("B (0, 0.2)", [0.0, 0.2]),
+    ("C (0, 0.3)", [0.0, 0.3]),
+    ("D (0.2, 0.2)", [0.2, 0.2]),
+];
+
+/// What the generator produces.
+pub struct Expanded {
+    pub domain: Domain,
+    pub regions: Vec<Region>,
+    /// The paper's gauges (used when the case gives none).
+    pub gauges: Vec<Gauge>,
+}
+
+impl ChamberSpec {
+    /// Outer edge of the air gap, m.
+    pub fn gap_edge(&self) -> f64 {
+        self.charge * (1.0 + self.gap)
+    }
+
+    /// Outer edge of the water shield, m.
+    pub fn shield_edge(&self) -> f64 {
+        self.charge * (1.0 + self.gap + self.water)
+    }
+
+    /// Width of the first cell, m, such that `cells` cells growing by `factor` span L.
+    pub fn first_cell(&self) -> f64 {
+        let n = self.cells as i32;
+        if self.factor > 1.0 {
+            self.half_side * (self.factor - 1.0) / (self.factor.powi(n) - 1.0)
+        } else {
+            self.half_side / self.cells as f64
+        }
+    }
+
+    /// Cell edges (m, from the origin to L): the paper's progression of `cells` cells with
+    /// every interface moved to its nearest edge (the cells of each layer scaled to fill it).
+    pub fn edges(&self) -> Vec<f64> {
+        crate::case::stretched_edges(
+            0.0,
+            self.first_cell(),
+            self.factor,
+            &self.breaks(),
+            0.0,
+            self.half_side,
+        )
+        .unwrap_or_default()
+    }
+
+    /// Coordinates that must be cell edges: the charge, gap and shield surfaces, the wall.
+    fn breaks(&self) -> Vec<f64> {
+        let mut b = vec![self.charge];
+        if self.gap > 0.0 {
+            b.push(self.gap_edge());
+        }
+        if self.water > 0.0 {
+            b.push(self.shield_edge());
+        }
+        b.push(self.half_side);
+        b
+    }
+
+    /// Checks the parameters; `Err((key, message))` names the offending key.
+    pub fn check(&self) -> Result<(), (&'static str, String)> {
+        let pos = |k: &'static str, v: f64| {
+            if v > 0.0 && v.is_finite() {
+                Ok(())
+            } else {
+                Err((k, format!("expected a positive length in m, got {v}")))
+            }
+        };
+        pos("chamber.half_side", self.half_side)?;
+        pos("chamber.charge", self.charge)?;
+        for (k, v) in [("chamber.gap", self.gap), ("chamber.water", self.water)] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err((
+                    k,
+                    format!("expected a thickness >= 0 in units of chamber.charge, got {v}"),
+                ));
+            }
+        }
+        if !(self.shield_edge() < self.half_side) {
+            return Err((
+                "chamber.water",
+                format!(
+                    "charge + gap + water reach {} m: expected less than the chamber half side {} m",
+                    self.shield_edge(),
+                    self.half_side
+                ),
+            ));
+        }
+        if !(2..=20_000).contains(&self.cells) {
+            return Err((
+                "chamber.cells",
+                format!("expected 2 to 20000 cells per axis, got {}", self.cells),
+            ));
+        }
+        if !(self.factor >= 1.0 && self.factor <= 1.2) {
+            return Err((
+                "chamber.factor",
+                format!("expected a growth factor in [1, 1.2], got {}", self.factor),
+            ));
+        }
+        if self.walls == FaceKind::Open {
+            return Err((
+                "chamber.walls",
+                "the chamber is closed: expected \"wall\", \"symmetry\" or \"no_slip\"".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The domain, regions and default gauges of the chamber.
+    pub fn expand(&self) -> Expanded {
+        let l = self.half_side;
+        let mut faces = BTreeMap::new();
+        faces.insert("x_min".to_string(), FaceKind::Symmetry);
+        faces.insert("y_min".to_string(), FaceKind::Symmetry);
+        faces.insert("x_max".to_string(), self.walls);
+        faces.insert("y_max".to_string(), self.walls);
+        let domain = Domain {
+            min: vec![0.0, 0.0],
+            max: vec![l, l],
+            faces,
+        };
+        let layout = Layout::Stretched {
+            origin: vec![0.0, 0.0],
+            spacing: self.first_cell(),
+            factor: self.factor,
+            breaks: self.breaks(),
+        };
+        let square = |s: f64| Shape::Box {
+            min: vec![0.0, 0.0],
+            max: vec![s, s],
+        };
+        let region = |name: &str, material: &str, s: f64| Region {
+            name: name.into(),
+            material: material.into(),
+            shape: square(s),
+            rho: None,
+            p: None,
+            e: None,
+            velocity: None,
+            spacing: None,
+            layout: layout.clone(),
+            h: None,
+            fixed: false,
+            detonation: None,
+        };
+        // regions in priority order: a cell inside an earlier region is not filled again
+        let mut charge = region("charge", &self.explosive, self.charge);
+        charge.detonation = Some(match self.initiation {
+            Initiation::Programmed => Detonation::Programmed {
+                point: vec![0.0, 0.0],
+                velocity: None,
+            },
+            Initiation::Instantaneous => Detonation::Instantaneous,
+        });
+        let mut regions = vec![charge];
+        if self.gap > 0.0 {
+            regions.push(region("gap", &self.gas, self.gap_edge()));
+        }
+        if self.water > 0.0 {
+            regions.push(region("shield", &self.shield, self.shield_edge()));
+        }
+        regions.push(region("chamber air", &self.gas, l));
+        let gauges = PAPER_GAUGES
+            .iter()
+            .map(|(n, x)| Gauge {
+                name: n.to_string(),
+                position: x.to_vec(),
+            })
+            .collect();
+        Expanded {
+            domain,
+            regions,
+            gauges,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn first_cell_spans_the_quarter() {
+        let c = ChamberSpec::default();
+        // sum of 100 cells growing by 1.01 from the first one = L
+        let s: f64 = (0..c.cells)
+            .map(|k| c.first_cell() * c.factor.powi(k as i32))
+            .sum();
+        assert!((s - c.half_side).abs() < 1e-12);
+        // the paper's layout: about 2.93 mm at the origin
+        assert!((c.first_cell() - 2.933e-3).abs() < 1e-6);
+    }
+
+    #[test]
+    fn grid_has_the_cells_and_puts_every_interface_on_an_edge() {
+        for (gap, water) in [(0.0, 0.0), (0.0, 0.4), (0.0, 1.0), (0.0, 1.8), (1.0, 2.0)] {
+            let c = ChamberSpec {
+                gap,
+                water,
+                ..Default::default()
+            };
+            let e = c.edges();
+            assert_eq!(e.len() - 1, c.cells, "gap {gap} water {water}");
+            for b in c.breaks() {
+                assert!(e.iter().any(|&x| (x - b).abs() < 1e-12), "{b} not an edge");
+            }
+            // widths grow away from the origin (by the factor, and by at most the rounding of
+            // a thin layer to whole cells where an interface moved to its nearest edge)
+            for w in e.windows(3) {
+                let r = (w[2] - w[1]) / (w[1] - w[0]);
+                assert!(r > 0.8 && r < 1.25, "ratio {r}");
+            }
+        }
+    }
+
+    #[test]
+    fn shield_mass_ratio_matches_the_paper() {
+        // the paper quotes 1.84 x the TNT mass for a shield of thickness 1
+        let c = ChamberSpec {
+            water: 1.0,
+            ..Default::default()
+        };
+        let a = c.charge;
+        let s = c.shield_edge();
+        let ratio = (s * s - a * a) * 1000.0 / (a * a * 1630.0);
+        assert!((ratio - 1.84).abs() < 0.005, "{ratio}");
+    }
+
+    #[test]
+    fn bad_thickness_is_rejected_with_its_key() {
+        let c = ChamberSpec {
+            water: 30.0,
+            ..Default::default()
+        };
+        assert_eq!(c.check().unwrap_err().0, "chamber.water");
+        let c = ChamberSpec {
+            gap: -1.0,
+            ..Default::default()
+        };
+        assert_eq!(c.check().unwrap_err().0, "chamber.gap");
+    }
+}

@@ -1,0 +1,319 @@
+//! Parametric studies: one case run over a list of values of any case key, in parallel
+//! across the runs, with one table (CSV and Markdown) of every measured quantity normalised
+//! to a reference run (for the chamber: the run without water).
+
+use crate::case::CaseSource;
+use crate::output;
+use crate::run::{self, RunOptions};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// One run of a study.
+#[derive(Debug, Clone)]
+pub struct Point {
+    /// Label in tables and the folder name.
+    pub label: String,
+    /// `--set` overrides of this run.
+    pub overrides: Vec<String>,
+}
+
+/// Parses the values of `--param KEY=LIST`: `a,b,c` or `start:stop:step` (inclusive).
+pub fn parse_values(spec: &str) -> Result<(String, Vec<String>), String> {
+    let (key, vals) = spec
+        .split_once('=')
+        .ok_or_else(|| format!("--param {spec}: expected KEY=v1,v2,... or KEY=start:stop:step"))?;
+    let key = key.trim().to_string();
+    let parts: Vec<&str> = vals.split(':').collect();
+    let values: Vec<String> = if parts.len() == 3 {
+        let num = |s: &str| {
+            s.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("--param {spec}: `{s}` is not a number"))
+        };
+        let (a, b, s) = (num(parts[0])?, num(parts[1])?, num(parts[2])?);
+        if !(s > 0.0) || !(b >= a) {
+            return Err(format!(
+                "--param {spec}: expected start <= stop and a positive step"
+            ));
+        }
+        let n = ((b - a) / s + 1e-9).floor() as usize;
+        if n > 10_000 {
+            return Err(format!("--param {spec}: more than 10000 values"));
+        }
+        (0..=n)
+            .map(|k| format!("{}", round_sig(a + k as f64 * s)))
+            .collect()
+    } else {
+        vals.split(',')
+            .map(|v| v.trim().to_string())
+            .filter(|v| !v.is_empty())
+            .collect()
+    };
+    if values.is_empty() {
+        return Err(format!("--param {spec}: no values"));
+    }
+    Ok((key, values))
+}
+
+/// Rounds away the binary noise of a range (0.1 + 0.2 -> 0.3).
+fn round_sig(x: f64) -> f64 {
+    if x == 0.0 {
+        return 0.0;
+    }
+    let p = 10f64.powi(12 - x.abs().log10().ceil() as i32);
+    (x * p).round() / p
+}
+
+/// Runs one case with overrides into `out`; returns its summary (also for a run that went
+/// unphysical: its `status` is then `failed`). Case errors are returned as errors.
+pub fn run_point(
+    src: &CaseSource,
+    overrides: &[String],
+    out: &Path,
+    quiet: bool,
+    plots: bool,
+) -> anyhow::Result<Value> {
+    let c = src.parse(overrides)?;
+    let opts = RunOptions {
+        out: out.to_path_buf(),
+        quiet,
+        snapshots: true,
+        plots,
+    };
+    Ok(match c.dimension {
+        1 => run::run(src.build::<1>(&c)?, &opts)?.summary,
+        2 => run::run(src.build::<2>(&c)?, &opts)?.summary,
+        _ => run::run(src.build::<3>(&c)?, &opts)?.summary,
+    })
+}
+
+/// Runs `points` (and the reference, when given, first in the list) `jobs` at a time,
+/// each with `threads` worker threads. Returns the summaries in order.
+pub fn run_all(
+    src: &CaseSource,
+    points: &[Point],
+    out: &Path,
+    jobs: usize,
+    threads: usize,
+) -> anyhow::Result<Vec<Value>> {
+    // check every point's case first: a typo must not cost the runs before it
+    for p in points {
+        src.parse(&p.overrides)?;
+    }
+    std::fs::create_dir_all(out)?;
+    let jobs = jobs.max(1);
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let results: Vec<std::sync::Mutex<Option<anyhow::Result<Value>>>> =
+        points.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    std::thread::scope(|s| {
+        for _ in 0..jobs.min(points.len()) {
+            s.spawn(|| {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads.max(1))
+                    .build();
+                loop {
+                    let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                    if k >= points.len() {
+                        break;
+                    }
+                    let p = &points[k];
+                    let dir = out.join(folder_name(&p.label));
+                    eprintln!(
+                        "  [{}/{}] {} -> {}",
+                        k + 1,
+                        points.len(),
+                        p.label,
+                        dir.display()
+                    );
+                    let r = match &pool {
+                        Ok(pool) => pool.install(|| run_point(src, &p.overrides, &dir, true, true)),
+                        Err(e) => Err(anyhow::anyhow!("cannot start worker threads: {e}")),
+                    };
+                    if let Ok(v) = &r {
+                        eprintln!(
+                            "  [{}/{}] {} {} in {:.0} s",
+                            k + 1,
+                            points.len(),
+                            p.label,
+                            v["status"].as_str().unwrap_or("?"),
+                            v["wall_s"].as_f64().unwrap_or(0.0)
+                        );
+                    }
+                    *results[k].lock().unwrap() = Some(r);
+                }
+            });
+        }
+    });
+    results
+        .into_iter()
+        .map(|m| {
+            m.into_inner()
+                .unwrap()
+                .unwrap_or_else(|| Err(anyhow::anyhow!("not run")))
+        })
+        .collect()
+}
+
+/// A folder name from a label (`chamber.water=1.4` -> `chamber.water=1.4`, spaces and
+/// slashes replaced).
+pub fn folder_name(label: &str) -> String {
+    label
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "=.-_+".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// The measured quantities of one summary: `(name, value)` in table order.
+pub fn measures(s: &Value) -> Vec<(String, Option<f64>)> {
+    let mut m = vec![("equilibrium_p".to_string(), s["equilibrium_p"].as_f64())];
+    for g in s["gauges"].as_array().into_iter().flatten() {
+        let n = g["name"].as_str().unwrap_or("?");
+        m.push((format!("peak {n}"), g["peak_p"].as_f64()));
+        m.push((format!("arrival {n}"), g["arrival_t"].as_f64()));
+    }
+    m
+}
+
+/// The table of a study: one row per point with every measure, its ratio to the reference
+/// (when given), the energy drift, the escaped particles and the status.
+pub struct Table {
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+}
+
+/// Builds the table; `reference` is the summary every measure is normalised to.
+pub fn table(points: &[Point], summaries: &[Value], reference: Option<&Value>) -> Table {
+    let names: Vec<String> = summaries
+        .first()
+        .map(|s| measures(s).into_iter().map(|(n, _)| n).collect())
+        .unwrap_or_default();
+    let refm = reference.map(measures);
+    let mut header = vec!["run".to_string()];
+    for n in &names {
+        header.push(n.clone());
+        if refm.is_some() {
+            header.push(format!("{n} / ref"));
+        }
+    }
+    header.extend(
+        [
+            "settled",
+            "energy_drift",
+            "escaped_particles",
+            "particles",
+            "wall_s",
+            "status",
+        ]
+        .map(String::from),
+    );
+    let fmt = |x: Option<f64>| x.map(|v| format!("{v:.4e}")).unwrap_or_else(|| "-".into());
+    let rows = points
+        .iter()
+        .zip(summaries)
+        .map(|(p, s)| {
+            let mut row = vec![p.label.clone()];
+            let m = measures(s);
+            for (k, n) in names.iter().enumerate() {
+                let v = m.iter().find(|(a, _)| a == n).and_then(|(_, v)| *v);
+                row.push(fmt(v));
+                if let Some(r) = &refm {
+                    let rv = r.get(k).and_then(|(_, v)| *v);
+                    row.push(match (v, rv) {
+                        (Some(a), Some(b)) if b != 0.0 => format!("{:.4}", a / b),
+                        _ => "-".into(),
+                    });
+                }
+            }
+            row.push(
+                s["equilibrium"]["settled"]
+                    .as_bool()
+                    .map(|b| b.to_string())
+                    .unwrap_or_else(|| "-".into()),
+            );
+            row.push(fmt(s["energy_drift"].as_f64()));
+            row.push(s["escaped_particles"].to_string());
+            row.push(s["particles"].to_string());
+            row.push(format!("{:.0}", s["wall_s"].as_f64().unwrap_or(0.0)));
+            row.push(s["status"].as_str().unwrap_or("?").to_string());
+            row
+        })
+        .collect();
+    Table { header, rows }
+}
+
+impl Table {
+    /// Writes `NAME.csv` and `NAME.md` into `dir`; returns the Markdown text.
+    pub fn write(&self, dir: &Path, name: &str) -> std::io::Result<String> {
+        use std::io::Write;
+        output::write_atomic(&dir.join(format!("{name}.csv")), |w| {
+            writeln!(w, "{}", self.header.join(","))?;
+            for r in &self.rows {
+                writeln!(w, "{}", r.join(","))?;
+            }
+            Ok(())
+        })?;
+        let md = self.markdown();
+        output::write_atomic(&dir.join(format!("{name}.md")), |w| {
+            w.write_all(md.as_bytes())
+        })?;
+        Ok(md)
+    }
+
+    /// The table in Markdown.
+    pub fn markdown(&self) -> String {
+        let mut s = format!("| {} |\n", self.header.join(" | "));
+        s += &format!("|{}\n", "---|".repeat(self.header.len()));
+        for r in &self.rows {
+            s += &format!("| {} |\n", r.join(" | "));
+        }
+        s
+    }
+}
+
+/// Output folder of a sweep of `case` by default.
+pub fn default_out(case: &str) -> PathBuf {
+    Path::new("runs").join(format!("sweep-{case}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lists_and_ranges() {
+        let (k, v) = parse_values("chamber.water=0.4, 0.8,1.0").unwrap();
+        assert_eq!(k, "chamber.water");
+        assert_eq!(v, vec!["0.4", "0.8", "1.0"]);
+        let (_, v) = parse_values("chamber.gap=0:0.3:0.1").unwrap();
+        assert_eq!(v, vec!["0", "0.1", "0.2", "0.3"]);
+        assert!(parse_values("chamber.gap").is_err());
+        assert!(parse_values("chamber.gap=1:0:0.1").is_err());
+        assert!(parse_values("chamber.gap=0:1:x").is_err());
+    }
+
+    #[test]
+    fn table_normalises_by_the_reference() {
+        let s = |p: f64, peak: f64| {
+            serde_json::json!({
+                "equilibrium_p": p,
+                "gauges": [{"name": "A", "peak_p": peak, "arrival_t": 1e-4}],
+                "status": "completed",
+            })
+        };
+        let pts = vec![Point {
+            label: "w=1".into(),
+            overrides: vec![],
+        }];
+        let t = table(&pts, &[s(2.0e6, 3.0e6)], Some(&s(4.0e6, 6.0e6)));
+        let col = |n: &str| t.header.iter().position(|h| h == n).unwrap();
+        assert_eq!(t.rows[0][col("equilibrium_p / ref")], "0.5000");
+        assert_eq!(t.rows[0][col("peak A / ref")], "0.5000");
+        assert_eq!(t.rows[0][col("arrival A / ref")], "1.0000");
+    }
+}
