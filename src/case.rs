@@ -124,6 +124,9 @@ pub struct Time {
     /// Largest time step, s (0 = none).
     #[serde(default)]
     pub dt_max: f64,
+    /// Largest relative density change of a particle per step (0 = the Courant number).
+    #[serde(default)]
+    pub density_change: f64,
 }
 
 fn default_max_steps() -> u64 {
@@ -568,6 +571,12 @@ impl CaseSource {
                 format!("expected a positive end time in s, got {}", t.end),
             ));
         }
+        if !(t.density_change >= 0.0 && t.density_change < 1.0) {
+            return Err(self.err(
+                "time.density_change",
+                format!("expected a fraction in [0, 1), got {}", t.density_change),
+            ));
+        }
         if t.output_times.iter().any(|&x| !(x >= 0.0 && x.is_finite())) {
             return Err(self.err("time.output_times", "expected times >= 0 in s"));
         }
@@ -766,6 +775,15 @@ impl CaseSource {
         }
         for (k, g) in c.gauges.iter().enumerate() {
             vecd(&format!("gauges[{k}].position"), &g.position)?;
+            if g.name.is_empty() || g.name.contains([',', '"', '\n']) {
+                return Err(self.err(
+                    &format!("gauges[{k}].name"),
+                    format!(
+                        "expected a non-empty name without commas or quotes (it heads a CSV column), got {:?}",
+                        g.name
+                    ),
+                ));
+            }
         }
         Ok(())
     }
@@ -1131,6 +1149,7 @@ impl CaseSource {
         let stepping = StepParams {
             courant: case.time.courant,
             dt_max: case.time.dt_max,
+            density_change: case.time.density_change,
             ..Default::default()
         };
         let mut sim = Simulation::new(

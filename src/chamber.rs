@@ -74,10 +74,10 @@ impl Default for ChamberSpec {
 
 /// The paper's observation points (Table 3), m.
 pub const PAPER_GAUGES: [(&str, [f64; 2]); 4] = [
-    ("A (0, 0.1)", [0.0, 0.1]),
-    ("B (0, 0.2)", [0.0, 0.2]),
-    ("C (0, 0.3)", [0.0, 0.3]),
-    ("D (0.2, 0.2)", [0.2, 0.2]),
+    ("A y=0.1", [0.0, 0.1]),
+    ("B y=0.2", [0.0, 0.2]),
+    ("C y=0.3", [0.0, 0.3]),
+    ("D x=y=0.2", [0.2, 0.2]),
 ];
 
 /// What the generator produces.

@@ -49,7 +49,9 @@ pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
             for (k, name) in head.iter().enumerate().skip(1) {
                 plot = plot.series(Series::line(
                     name.clone(),
-                    rows.iter().map(|r| (r[0], r[k])).collect(),
+                    rows.iter()
+                        .map(|r| (r[0], r.get(k).copied().unwrap_or(f64::NAN)))
+                        .collect(),
                 ));
             }
             let f = dir.join("gauges.png");
@@ -117,6 +119,65 @@ pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
                 rows.iter().map(|r| (r[ia], r[ic])).collect(),
             ));
             let f = dir.join("peaks.png");
+            plot.write_png(&f)?;
+            out.push(f);
+        }
+    }
+    let snaps = dir.join("snapshots.csv");
+    if snaps.exists() {
+        let (_, rows) = read_csv(&snaps)?;
+        for r in rows {
+            let (k, t) = (r[0] as usize, r[1]);
+            let f = dir.join(format!("particles_{k:04}.csv"));
+            if !f.exists() {
+                continue;
+            }
+            let (head, rows) = read_csv(&f)?;
+            let col = |n: &str| column(&head, n);
+            let (Some(ix), Some(iy), Some(ir), Some(ip)) =
+                (col("x"), col("y"), col("rho"), col("p"))
+            else {
+                continue;
+            };
+            let get = |c: usize| rows.iter().map(|r| r[c]).collect::<Vec<f64>>();
+            let (x, y) = (get(ix), get(iy));
+            let us = t * 1e6;
+            for (c, what, unit, name) in [
+                (ir, "density", "rho (kg/m^3)", "density"),
+                (ip, "pressure", "p (Pa)", "pressure"),
+            ] {
+                let out_f = dir.join(format!("particles_{k:04}_{name}.png"));
+                crate::plot::write_scatter(
+                    &out_f,
+                    &format!("{what} at t = {us:.0} us"),
+                    &x,
+                    &y,
+                    &get(c),
+                    unit,
+                    true,
+                )?;
+                out.push(out_f);
+            }
+        }
+    }
+    let eq = dir.join("equilibrium.csv");
+    if eq.exists() {
+        let (_, rows) = read_csv(&eq)?;
+        if rows.len() > 1 {
+            let pts = |c: usize| -> Vec<(f64, f64)> {
+                thin(
+                    &rows
+                        .iter()
+                        .filter(|r| r.len() > c)
+                        .map(|r| (r[0], r[c] / 1e5))
+                        .collect::<Vec<_>>(),
+                    2000,
+                )
+            };
+            let plot = Plot::new("Chamber pressure", "time t (s)", "pressure (bar)")
+                .series(Series::line("mean of the gauges", pts(1)))
+                .series(Series::dashed("volume-averaged gas", pts(3)));
+            let f = dir.join("equilibrium.png");
             plot.write_png(&f)?;
             out.push(f);
         }

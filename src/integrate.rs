@@ -32,6 +32,11 @@ pub struct StepParams {
     pub c2_floor: f64,
     /// The run stops when the stable step falls below this fraction of the first step.
     pub dt_collapse: f64,
+    /// Largest relative density change of a particle in one step (0 = the Courant
+    /// number). The explicit pressure work `p/rho^2 Drho` is exact only if p changes
+    /// little within the step: water slamming into a wall at 2 km/s doubled its density
+    /// within a few steps of 30 % and the chamber gained 10 % of its energy.
+    pub density_change: f64,
 }
 
 impl Default for StepParams {
@@ -41,6 +46,7 @@ impl Default for StepParams {
             dt_max: 0.0,
             c2_floor: 1e-12,
             dt_collapse: 1e-7,
+            density_change: 0.0,
         }
     }
 }
@@ -116,6 +122,10 @@ pub struct Simulation<const D: usize> {
     /// Constant range `r0` (m) of the wall repulsion per real particle, and its `D`, m^2/s^2.
     wall_r0: Vec<f64>,
     wall_d: f64,
+    /// Power of the wall repulsion at the current state, W/m^(3-d).
+    wall_power: f64,
+    /// Work done by the wall repulsion so far, J/m^(3-d) (diagnostic).
+    pub wall_work: f64,
     /// Summation targets of the hybrid density at the current positions.
     hybrid: Vec<(f64, bool)>,
     evaluated: bool,
@@ -161,6 +171,8 @@ impl<const D: usize> Simulation<D> {
             wall_dt: (f64::INFINITY, 0),
             wall_r0: Vec::new(),
             wall_d: 0.0,
+            wall_power: 0.0,
+            wall_work: 0.0,
             evaluated: false,
             dt_first: 0.0,
         }
@@ -247,6 +259,7 @@ impl<const D: usize> Simulation<D> {
             self.wall_d = if det > 0.0 { det * det } else { c0 * c0 };
         }
         let xi = self.stepping.courant;
+        let mut power = 0.0;
         for pl in self
             .planes
             .iter()
@@ -254,24 +267,35 @@ impl<const D: usize> Simulation<D> {
         {
             for i in 0..p.n_real {
                 let r = pl.depth(p.x[i][pl.axis]);
+                // speed toward the wall: no step may carry a particle near the wall across
+                // more than a fraction xi of its distance to it, or it lands deep inside the
+                // stiff (r^-13) repulsion and is thrown back with energy it never had
+                let toward = if pl.upper {
+                    p.v[i][pl.axis]
+                } else {
+                    -p.v[i][pl.axis]
+                };
+                if r < 2.0 * p.h[i] && toward > 0.0 {
+                    let dt = xi * r / toward;
+                    if dt < self.wall_dt.0 {
+                        self.wall_dt = (dt, i);
+                    }
+                }
                 let a = boundary::wall_repulsion(r, self.wall_r0[i], self.wall_d);
                 if a != 0.0 {
-                    // the repulsion is stiff (r^-13): resolve it in time with the distance to
-                    // the wall instead of h, and let no step carry the particle past it
-                    let vn = p.v[i][pl.axis].abs();
-                    let dt = (xi * (r / a).sqrt()).min(if vn > 0.0 {
-                        xi * r / vn
-                    } else {
-                        f64::INFINITY
-                    });
+                    // and resolve the repulsion itself with the distance to the wall
+                    let dt = xi * (r / a).sqrt();
                     if dt < self.wall_dt.0 {
                         self.wall_dt = (dt, i);
                     }
                     // the force points into the fluid
-                    self.rates[i].dv[pl.axis] += if pl.upper { -a } else { a };
+                    let an = if pl.upper { -a } else { a };
+                    self.rates[i].dv[pl.axis] += an;
+                    power += p.m[i] * an * p.v[i][pl.axis];
                 }
             }
         }
+        self.wall_power = power;
     }
 
     /// Sets the quasi-1D geometry (1D only); records the initial radii.
@@ -484,7 +508,12 @@ impl<const D: usize> Simulation<D> {
             // the density may change by at most a fraction xi per step (the paper's
             // continuity form can differ from rho div v near large density contrasts)
             if r.drho != 0.0 {
-                take(xi * p.rho[i] / r.drho.abs(), i, "density change");
+                let f = if self.stepping.density_change > 0.0 {
+                    self.stepping.density_change
+                } else {
+                    xi
+                };
+                take(f * p.rho[i] / r.drho.abs(), i, "density change");
             }
             let acc = norm2(&r.dv).sqrt();
             if acc > 0.0 {
@@ -527,6 +556,7 @@ impl<const D: usize> Simulation<D> {
         }
         let dt = dt_stable.min(dt_limit);
         self.dt_limiter = (who, why);
+        self.wall_work += self.wall_power * dt;
         let n = self.particles.n_real;
         let p = &mut self.particles;
         let half = 0.5 * dt;

@@ -24,6 +24,7 @@ pub mod kernel;
 pub mod material;
 pub mod neighbors;
 pub mod output;
+pub mod paper;
 pub mod particles;
 pub mod plot;
 pub mod run;

@@ -79,6 +79,25 @@ enum Cmd {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Reproduce the paper's studies (sections 5 and 7) and write a report folder with
+    /// report.md and the figures.
+    Paper {
+        /// Output folder (default runs/paper).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Overrides of every chamber run, e.g. `--set chamber.cells=50` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Quick look: 50 x 50 chamber particles instead of the paper's 100 x 100.
+        #[arg(long)]
+        quick: bool,
+        /// Only the chamber studies (section 7).
+        #[arg(long)]
+        chamber_only: bool,
+        /// Runs at a time (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
     /// Measure throughput on 2D lattices (particle-steps/s, pair interactions/s).
     Bench {
         /// Particle counts to measure.
@@ -185,6 +204,31 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             Ok(())
         }
         Cmd::Bench { n, steps } => blastsph::bench::print_lattice_bench(&n, steps),
+        Cmd::Paper {
+            out,
+            set,
+            quick,
+            chamber_only,
+            jobs,
+        } => {
+            let mut chamber_set = Vec::new();
+            if quick {
+                chamber_set.push("chamber.cells=50".to_string());
+            }
+            chamber_set.extend(set);
+            let cores = rayon::current_num_threads();
+            let jobs = jobs.unwrap_or(cores).max(1);
+            let opts = blastsph::paper::PaperOptions {
+                out: out.unwrap_or_else(|| PathBuf::from("runs/paper")),
+                chamber_set,
+                jobs,
+                threads: (cores / jobs).max(1),
+                chamber_only,
+            };
+            let report = blastsph::paper::reproduce(&opts)?;
+            println!("report: {}", report.display());
+            Ok(())
+        }
         Cmd::Sweep {
             case,
             param,

@@ -163,6 +163,7 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
         })
         .collect();
     let mut pvd: Vec<(f64, String)> = Vec::new();
+    let mut snapshot_times: Vec<(usize, f64)> = Vec::new();
     let mut history = vec![history_row(&sim, &names)];
     let mut next_out = 0usize;
     let mut particle_steps: u64 = 0;
@@ -174,9 +175,11 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
         .or_else(|| case.chamber.as_ref().map(|_| Default::default()));
     let mut monitor = settling.map(equilibrium::Monitor::new);
     let gas: Vec<bool> = sim.materials.iter().map(|m| m.eos.is_gas()).collect();
+    let mut gas_avg: Vec<(f64, f64)> = Vec::new();
     if let Some(m) = &mut monitor {
-        let (pb, s) = gas_pressure(&sim, &gas);
+        let (pb, s) = gauge_mean(&traces);
         m.push(sim.t, pb, s);
+        gas_avg.push((gas_pressure(&sim, &gas).0, kinetic_fraction(&sim)));
     }
     while next_out < output_times.len() {
         let target = output_times[next_out];
@@ -217,8 +220,9 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
         progress.update(sim.step, sim.t);
         let mut settled_now = false;
         if let Some(m) = &mut monitor {
-            let (pb, s) = gas_pressure(&sim, &gas);
+            let (pb, s) = gauge_mean(&traces);
             settled_now = m.push(sim.t, pb, s) && m.params.stop;
+            gas_avg.push((gas_pressure(&sim, &gas).0, kinetic_fraction(&sim)));
         }
         if settled_now || sim.t >= target * (1.0 - 1e-12) - 1e-300 {
             if D == 1 {
@@ -227,6 +231,16 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
                     &sim,
                     case.reference.as_ref(),
                 )?;
+            }
+            if D == 2 {
+                // particle snapshots for the scatter figures (paper Figs. 7, 11-16)
+                output::write_particles_csv(
+                    &opts.out.join(format!("particles_{next_out:04}.csv")),
+                    &sim.particles,
+                    &names,
+                )?;
+                snapshot_times.push((next_out, sim.t));
+                write_snapshot_index(&opts.out.join("snapshots.csv"), &snapshot_times)?;
             }
             if opts.snapshots {
                 let file = format!("snap_{next_out:04}.vtu");
@@ -284,6 +298,7 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
             "arrival_t": g.arrival(&times),
         })).collect::<Vec<_>>(),
         "escaped_particles": escaped_particles(&sim, &case.domain),
+        "wall_repulsion_work": sim.wall_work,
         "output_folder": opts.out.display().to_string(),
     });
     let mut summary = summary;
@@ -297,8 +312,11 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
             "spread": eq.map(|e| finite_or_null(e.spread)),
             "window": m.params.window,
             "tolerance": m.params.tolerance,
-            "definition": "window mean of the volume-averaged gas pressure once, over the \
-                trailing window, its relative spatial spread and its variation stay within the tolerance",
+            "definition": "window mean of the mean gauge pressure once, over the trailing \
+                window, the gauges' relative spread (max - min)/mean and the mean's variation \
+                stay within the tolerance",
+            "gas_volume_average_p": gas_avg.last().map(|g| finite_or_null(g.0)),
+            "kinetic_fraction": gas_avg.last().map(|g| finite_or_null(g.1)),
         });
         // REFERENCE.md section 4: without water, 0.3 E/A <= p_eq <= 0.4 E/A
         let only_gas = names
@@ -312,13 +330,15 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
                 .product();
             let (lo, hi) = equilibrium::energy_bracket(energy0, area);
             let p = eq.map_or(f64::NAN, |e| e.p);
+            let pv = gas_avg.last().map_or(f64::NAN, |g| g.0);
             summary["equilibrium"]["energy_bracket"] = json!({
                 "low": lo,
                 "high": hi,
                 "within": p >= lo && p <= hi,
+                "gas_volume_average_within": pv >= lo && pv <= hi,
             });
         }
-        write_equilibrium_csv(&opts.out.join("equilibrium.csv"), m.samples())?;
+        write_equilibrium_csv(&opts.out.join("equilibrium.csv"), m.samples(), &gas_avg)?;
     }
     if let Some(r) = &case.reference {
         let peaks: Vec<crate::verify::GaugePeak> = traces
@@ -394,16 +414,61 @@ fn escaped_particles<const D: usize>(sim: &Simulation<D>, domain: &crate::case::
         .count()
 }
 
-/// `equilibrium.csv`: t, volume-averaged gas pressure, relative spread.
-fn write_equilibrium_csv(path: &Path, s: &[(f64, f64, f64)]) -> std::io::Result<()> {
+/// `snapshots.csv`: index and time (s) of every `particles_NNNN.csv`.
+fn write_snapshot_index(path: &Path, s: &[(usize, f64)]) -> std::io::Result<()> {
     use std::io::Write;
     output::write_atomic(path, |w| {
-        writeln!(w, "t,p_gas,spread")?;
-        for r in s {
-            writeln!(w, "{:e},{:e},{:e}", r.0, r.1, r.2)?;
+        writeln!(w, "index,t")?;
+        for (k, t) in s {
+            writeln!(w, "{k},{t:e}")?;
         }
         Ok(())
     })
+}
+
+/// `equilibrium.csv`: t, mean gauge pressure, gauge spread, volume-averaged gas pressure,
+/// kinetic energy fraction.
+fn write_equilibrium_csv(
+    path: &Path,
+    s: &[(f64, f64, f64)],
+    gas: &[(f64, f64)],
+) -> std::io::Result<()> {
+    use std::io::Write;
+    output::write_atomic(path, |w| {
+        writeln!(
+            w,
+            "t,p_gauges,gauge_spread,p_gas_volume_average,kinetic_fraction"
+        )?;
+        for (r, g) in s.iter().zip(gas) {
+            writeln!(w, "{:e},{:e},{:e},{:e},{:e}", r.0, r.1, r.2, g.0, g.1)?;
+        }
+        Ok(())
+    })
+}
+
+/// Mean of the gauges' latest pressures and their relative spread (max - min)/mean.
+fn gauge_mean(traces: &[GaugeTrace]) -> (f64, f64) {
+    let last: Vec<f64> = traces
+        .iter()
+        .filter_map(|t| t.p.last().copied())
+        .filter(|p| p.is_finite())
+        .collect();
+    if last.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let mean = last.iter().sum::<f64>() / last.len() as f64;
+    let (lo, hi) = last
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &p| {
+            (a.min(p), b.max(p))
+        });
+    (mean, (hi - lo) / mean.abs().max(f64::MIN_POSITIVE))
+}
+
+/// Kinetic energy over total energy.
+fn kinetic_fraction<const D: usize>(sim: &Simulation<D>) -> f64 {
+    let (k, i) = sim.energies();
+    k / (k + i)
 }
 
 /// One row of history.csv: time, energies, burnt fraction and what limited the step.

@@ -64,8 +64,13 @@ pub enum ContinuityForm {
     /// material interfaces: `Drho_i/Dt = sum_{j same} m_j v_ij . grad_i W_ij + rho_i
     /// sum_{j other} (m_j/rho_j) v_ij . grad_i W_ij`. Within a material the rate does not
     /// depend on the neighbours' densities (the volume form's feedback lets a strongly
-    /// expanding products core run to zero density), across an interface an air particle
+    /// expanding products core run to zero density); across an interface an air particle
     /// beside TNT no longer receives a rate 1630 times too big (REFERENCE.md section 7).
+    /// Known weakness: a products particle isolated among rarefied air takes its volume
+    /// change from the air's (large) particle volumes and can be over-compressed (measured
+    /// on a 40 x 40 chamber: 5.5 x the TNT density); taking the paper's form for the denser
+    /// particle of a pair instead stops that but leaves isolated products particles unable
+    /// to expand at all, so the volume form stays.
     /// Its thermodynamic partners are [`MomentumForm::Mixed`] and [`EnergyForm::OwnPressure`].
     Mixed,
 }

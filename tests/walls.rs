@@ -49,10 +49,9 @@ fn gas_at_rest_in_a_closed_box_stays_at_rest() {
 }
 
 /// A hot gas slug (1000:1 pressure ratio) bouncing between rigid walls for many transits:
-/// no particle ever leaves the box and the run stays physical. Uses the thermodynamically
-/// consistent scheme (volume continuity, symmetric momentum, own-pressure energy); with
-/// plain mirrors (symmetry or no-slip, no type-I repulsion) the same run stops when the
-/// shock first reaches the far wall.
+/// no particle ever leaves the box, the run stays physical and conserves energy. Uses the
+/// chamber scheme (hybrid density, mixed forms, own-pressure energy); with the volume
+/// continuity density alone a particle at the far wall runs to zero density at 31 us.
 #[test]
 fn shocked_gas_never_leaves_the_box() {
     let src = boxed_gas(
@@ -60,18 +59,23 @@ fn shocked_gas_never_leaves_the_box() {
     );
     let mut c = src
         .parse(&[
-            "scheme.continuity=volume".into(),
-            "scheme.momentum=symmetric".into(),
+            "scheme.density=hybrid".into(),
+            "scheme.continuity=mixed".into(),
+            "scheme.momentum=mixed".into(),
             "scheme.energy=own_pressure".into(),
         ])
         .unwrap();
     c.regions.swap(0, 1); // the hot slug first, in priority order
     let mut sim = src.build::<2>(&c).unwrap().sim;
     sim.evaluate();
+    let e0 = sim.total_energy();
     while sim.t < 2.0e-4 {
         sim.advance(f64::INFINITY)
             .expect("a particle left the box or the run went unphysical");
     }
+    let drift = sim.total_energy() / e0 - 1.0;
+    println!("{} steps, energy drift {drift:e}", sim.step);
+    assert!(drift.abs() < 0.02, "energy drift {drift}");
     let p = &sim.particles;
     for i in 0..p.n_real {
         let x = p.x[i];

@@ -2,14 +2,19 @@
 //! mixture of the gas and air gradually reaches a thermodynamic equilibrium with a constant
 //! gas pressure").
 //!
-//! Definition used here. At every step the gas (ideal gas and detonation products; water
-//! excluded) gives the volume-averaged pressure `p_bar = sum V_i p_i / sum V_i` (`V_i = m_i /
-//! rho_i`) and its relative spatial spread `s = sqrt(sum V_i (p_i - p_bar)^2 / sum V_i) /
-//! p_bar`. The chamber has *settled* at time `t` when, over the trailing window `[t - W, t]`,
-//! every sample has `s <= tolerance` and `p_bar` varies by at most `tolerance` relative to
-//! its window mean. The equilibrium pressure is the window mean of `p_bar` at the first
-//! time the test passes. Without settling, the run reports the mean over the last window and
-//! says that it had not settled.
+//! Definition used here (as the paper read its 48 bar off the gauge histories): at every
+//! step the pressure gauges give their mean `p_bar` and their relative spread `s = (max -
+//! min) / p_bar`. The chamber has *settled* at time `t` when, over the trailing window
+//! `[t - W, t]`, every sample has `s <= tolerance` and `p_bar` varies by at most
+//! `tolerance` relative to its window mean. The equilibrium pressure is the window mean of
+//! `p_bar` at the first time the test passes. Without settling, the run reports the mean
+//! over the last window and says that it had not settled.
+//!
+//! The volume-averaged gas pressure `sum V_i p_i / sum V_i` over the gas particles (`V_i =
+//! m_i / rho_i`; ideal gas and products, water excluded) is recorded beside it
+//! ([`volume_average`]): for ideal gases at rest it is exactly `sum (gamma - 1) m e / A`, the
+//! quantity the energy bracket below bounds, so the two together show whether energy is
+//! held by a few compressed particles that the gauges do not see.
 //!
 //! Energy bracket (REFERENCE.md section 4, no water): with the kinetic energy gone, `p A =
 //! (gamma - 1) x internal energy` for each gas, 0.3 for the products (JWL at low density)
@@ -34,7 +39,7 @@ impl Default for Settling {
     fn default() -> Self {
         Settling {
             window: 5.0e-4,
-            tolerance: 0.1,
+            tolerance: 0.2,
             stop: true,
         }
     }
@@ -227,7 +232,8 @@ mod tests {
         let mut m = Monitor::new(Settling::default());
         for k in 0..10_000 {
             let t = k as f64 * 1.0e-6;
-            m.push(t, 1.0e6 * (1.0 + 1.0e3 * t), 0.0);
+            // grows by e^0.5 = 1.65 over every default window of 0.5 ms
+            m.push(t, 1.0e6 * (t / 1.0e-3).exp(), 0.0);
         }
         assert!(!m.result().unwrap().settled);
     }

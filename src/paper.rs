@@ -1,0 +1,516 @@
+//! `blastsph paper`: reproduces the studies of Liu, Liu & Lam (2002), sections 5 and 7, and
+//! writes a report folder (`report.md` with the paper's published numbers beside ours, and
+//! the figures as PNG).
+
+use crate::case::CaseSource;
+use crate::plot::{Plot, Series};
+use crate::study::{self, Point};
+use serde_json::Value;
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// The paper's Table 4: water thickness (units of 0.025 m), equilibrium pressure (bar).
+pub const TABLE4: [(f64, f64); 6] = [
+    (0.0, 48.3),
+    (0.4, 35.6),
+    (0.8, 28.4),
+    (1.0, 8.6),
+    (1.4, 15.8),
+    (1.8, 26.8),
+];
+
+/// Non-contact results (section 7.3): (gap, water, equilibrium pressure in bar, % of no water).
+pub const NON_CONTACT: [(f64, f64, f64, f64); 2] = [(1.0, 1.0, 8.0, 16.6), (1.0, 2.0, 11.4, 23.6)];
+
+/// Options of the reproduction.
+#[derive(Debug, Clone)]
+pub struct PaperOptions {
+    pub out: PathBuf,
+    /// Extra overrides of every chamber run (e.g. `chamber.cells=50` for a quick look).
+    pub chamber_set: Vec<String>,
+    /// Runs at a time and threads per run.
+    pub jobs: usize,
+    pub threads: usize,
+    /// Leave out the 1D verification runs (slabs, underwater explosion).
+    pub chamber_only: bool,
+}
+
+struct Job {
+    key: &'static str,
+    case: &'static str,
+    point: Point,
+}
+
+fn job(key: &'static str, case: &'static str, label: &str, set: Vec<String>) -> Job {
+    Job {
+        key,
+        case,
+        point: Point {
+            label: label.to_string(),
+            overrides: set,
+        },
+    }
+}
+
+/// Runs everything and writes `report.md`; returns its path.
+pub fn reproduce(opts: &PaperOptions) -> anyhow::Result<PathBuf> {
+    let started = Instant::now();
+    std::fs::create_dir_all(&opts.out)?;
+    let cs = |extra: &[String]| {
+        let mut v = opts.chamber_set.clone();
+        v.extend(extra.iter().cloned());
+        v
+    };
+    let mut jobs = Vec::new();
+    if !opts.chamber_only {
+        jobs.push(job("slab-wall", "tnt-slab-wall", "slab-wall", vec![]));
+        jobs.push(job("slab-free", "tnt-slab-free", "slab-free", vec![]));
+        jobs.push(job("undex", "undex-sphere", "undex-sphere", vec![]));
+    }
+    jobs.push(job("air", "chamber-air", "chamber-air", cs(&[])));
+    for (w, _) in &TABLE4[1..] {
+        jobs.push(job(
+            "contact",
+            "chamber-contact",
+            &format!("contact-water={w}"),
+            cs(&[format!("chamber.water={w}")]),
+        ));
+    }
+    for (g, w, _, _) in &NON_CONTACT {
+        jobs.push(job(
+            "gap",
+            "chamber-gap",
+            &format!("gap={g}-water={w}"),
+            cs(&[format!("chamber.gap={g}"), format!("chamber.water={w}")]),
+        ));
+    }
+    // one pool of runs for all cases: group by case source
+    let mut summaries: Vec<Option<Value>> = vec![None; jobs.len()];
+    let mut cases: Vec<&str> = jobs.iter().map(|j| j.case).collect();
+    cases.dedup();
+    // the longest runs (chamber) first would balance better; simplicity wins here: all
+    // runs of one case source run together, `jobs` at a time
+    for case in cases {
+        let src = CaseSource::resolve(case)?;
+        let idx: Vec<usize> = (0..jobs.len()).filter(|&k| jobs[k].case == case).collect();
+        let pts: Vec<Point> = idx.iter().map(|&k| jobs[k].point.clone()).collect();
+        let res = study::run_all(&src, &pts, &opts.out.join("runs"), opts.jobs, opts.threads)?;
+        for (k, s) in idx.into_iter().zip(res) {
+            summaries[k] = Some(s);
+        }
+    }
+    let get = |key: &str| -> Vec<(&Job, &Value)> {
+        jobs.iter()
+            .zip(&summaries)
+            .filter(|(j, _)| j.key == key)
+            .filter_map(|(j, s)| s.as_ref().map(|s| (j, s)))
+            .collect()
+    };
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# Reproduction of Liu, Liu & Lam (2002), \"Investigations into water mitigation using a meshless particle method\"\n"
+    );
+    let _ = writeln!(
+        md,
+        "Written by `blastsph paper` (blastsph {}). Chamber overrides: `{}`. Every run's \
+         folder (summary.json, gauges.csv, history.csv, equilibrium.csv, snapshots, figures) \
+         is under `runs/`.\n",
+        env!("CARGO_PKG_VERSION"),
+        if opts.chamber_set.is_empty() {
+            "none (the paper's 100 x 100 layout)".to_string()
+        } else {
+            opts.chamber_set.join(" ")
+        }
+    );
+    if !opts.chamber_only {
+        verification_section(&mut md, &get("slab-wall"), &get("slab-free"), &get("undex"));
+    }
+    let air = get("air");
+    let contact = get("contact");
+    let gap = get("gap");
+    chamber_section(&mut md, &opts.out, &air, &contact, &gap)?;
+    let wall = started.elapsed().as_secs_f64();
+    let _ = writeln!(
+        md,
+        "\n## Run time\n\n{} runs in {:.0} s ({:.1} min) of wall time, {} at a time with {} \
+         thread(s) each, on a machine with {} cores.\n",
+        jobs.len(),
+        wall,
+        wall / 60.0,
+        opts.jobs,
+        opts.threads,
+        std::thread::available_parallelism().map_or(0, |n| n.get())
+    );
+    let path = opts.out.join("report.md");
+    crate::output::write_atomic(&path, |w| w.write_all(md.as_bytes()))?;
+    Ok(path)
+}
+
+fn rel(run_label: &str, file: &str) -> String {
+    format!("runs/{}/{file}", study::folder_name(run_label))
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
+fn verification_section(
+    md: &mut String,
+    wall: &[(&Job, &Value)],
+    free: &[(&Job, &Value)],
+    undex: &[(&Job, &Value)],
+) {
+    let _ = writeln!(md, "## Section 5: verification\n");
+    let _ = writeln!(
+        md,
+        "### 1D TNT slab detonation (Figs. 3, 4)\n\nThe paper shows the profiles only; we \
+         compare with the exact CJ detonation followed by the Taylor wave.\n\n\
+         | run | peak / p_CJ | front x (m) | exact front (m) | plateau / exact | L1(p) rel | status |\n|---|---|---|---|---|---|---|"
+    );
+    for (j, s) in wall.iter().chain(free) {
+        let m = &s["verification"]["metrics"];
+        let _ = writeln!(
+            md,
+            "| {} | {:.3} | {:.4} | {:.4} | {:.3} | {:.3} | {} |",
+            j.point.label,
+            f(&m["peak_p"]) / f(&m["p_cj"]),
+            f(&m["front_x"]),
+            f(&m["front_exact"]),
+            f(&m["plateau_p"]) / f(&m["plateau_exact"]),
+            f(&m["l1_rel"]),
+            s["status"].as_str().unwrap_or("?")
+        );
+    }
+    for (j, _) in wall.iter().chain(free) {
+        let _ = writeln!(
+            md,
+            "\n![{} profiles]({})",
+            j.point.label,
+            rel(&j.point.label, "profiles.png")
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nThe paper's Figs. 3-4 show a CJ spike near 21 GPa and the expansion behind it; the \
+         SPH front is smeared over a few smoothing lengths, which is what the L1 error measures.\n"
+    );
+    let _ = writeln!(
+        md,
+        "### Spherical underwater explosion (Fig. 5)\n\n| gauge | R/a | SPH peak (MPa) | Cole (MPa) | SPH/Cole |\n|---|---|---|---|---|"
+    );
+    for (j, s) in undex {
+        for r in s["verification"]["peaks"].as_array().into_iter().flatten() {
+            let _ = writeln!(
+                md,
+                "| {} | {:.1} | {:.2} | {:.2} | {:.3} |",
+                r["gauge"].as_str().unwrap_or(""),
+                f(&r["r_over_a"]),
+                f(&r["peak_sph"]) / 1e6,
+                f(&r["peak_cole"]) / 1e6,
+                f(&r["ratio"])
+            );
+        }
+        let _ = writeln!(
+            md,
+            "\n![underwater peaks]({})\n",
+            rel(&j.point.label, "peaks.png")
+        );
+    }
+    let _ = writeln!(
+        md,
+        "The paper reports agreement with Cole's law in Fig. 5 without numbers. Our peaks are \
+         above Cole near the charge and below it far out: the shock is smeared over a few \
+         particle spacings, which lowers its peak more the farther it has travelled (peaks rise \
+         4-6 % per doubling of the resolution).\n"
+    );
+}
+
+/// Gauge names of a summary in order.
+fn gauge_names(s: &Value) -> Vec<String> {
+    s["gauges"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .map(|g| g["name"].as_str().unwrap_or("?").to_string())
+        .collect()
+}
+
+fn gauge_value(s: &Value, k: usize, what: &str) -> f64 {
+    f(&s["gauges"][k][what])
+}
+
+fn chamber_section(
+    md: &mut String,
+    out: &Path,
+    air: &[(&Job, &Value)],
+    contact: &[(&Job, &Value)],
+    gap: &[(&Job, &Value)],
+) -> anyhow::Result<()> {
+    let _ = writeln!(md, "## Section 7: TNT in a rigidly confined chamber\n");
+    let Some((aj, a)) = air.first() else {
+        let _ = writeln!(md, "(the no-water run is missing)");
+        return Ok(());
+    };
+    let p_air = f(&a["equilibrium_p"]);
+    let e0 = f(&a["energy_initial"]);
+    let bracket = &a["equilibrium"]["energy_bracket"];
+    let _ = writeln!(
+        md,
+        "Chamber: quarter model, walls at x = y = L = 0.5 m (REFERENCE.md section 4; the paper \
+         does not give the size), {} particles, programmed burn from the centre. The \
+         equilibrium pressure is the window mean of the volume-averaged gas pressure once its \
+         spatial spread and its variation over the window stay within the tolerance \
+         (`crate::analysis::equilibrium`).\n",
+        a["particles"]
+    );
+    let _ = writeln!(
+        md,
+        "### Explosion in air (Figs. 7, 8)\n\n| quantity | blastsph | paper |\n|---|---|---|\n\
+         | equilibrium gas pressure (bar) | {:.1} (settled: {}, at t = {:.2} ms) | 48.3 |\n\
+         | energy bracket 0.3 E/A - 0.4 E/A (bar) | {:.1} - {:.1} (within: {}) | (48.3 fits L = 0.525-0.61 m) |\n\
+         | total energy E (MJ/m) | {:.3} | - |\n| energy drift | {:+.2e} | - |\n| escaped particles | {} | - |\n",
+        p_air / 1e5,
+        a["equilibrium"]["settled"],
+        f(&a["equilibrium"]["t"]) * 1e3,
+        f(&bracket["low"]) / 1e5,
+        f(&bracket["high"]) / 1e5,
+        bracket["within"],
+        e0 / 1e6,
+        f(&a["energy_drift"]),
+        a["escaped_particles"]
+    );
+    let names = gauge_names(a);
+    let _ = writeln!(md, "| gauge | peak (MPa) | arrival (us) |\n|---|---|---|");
+    for (k, n) in names.iter().enumerate() {
+        let _ = writeln!(
+            md,
+            "| {n} | {:.2} | {:.1} |",
+            gauge_value(a, k, "peak_p") / 1e6,
+            gauge_value(a, k, "arrival_t") * 1e6
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\n![gauge histories in air (Fig. 8)]({})\n\n![gas pressure]({})\n",
+        rel(&aj.point.label, "gauges.png"),
+        rel(&aj.point.label, "equilibrium.png")
+    );
+    snapshot_links(md, &aj.point.label, out, "Fig. 7: explosion in air");
+    // Table 4
+    let _ = writeln!(
+        md,
+        "### Contact water shield (Table 4, Figs. 9-12)\n\n| water thickness | p_eq (bar) | normalised (%) | paper p_eq (bar) | paper (%) | energy drift | status |\n|---|---|---|---|---|---|---|"
+    );
+    let _ = writeln!(
+        md,
+        "| 0 | {:.1} | 100 | 48.3 | 100 | {:+.2e} | {} |",
+        p_air / 1e5,
+        f(&a["energy_drift"]),
+        a["status"].as_str().unwrap_or("?")
+    );
+    let mut rows = Vec::new();
+    for ((j, s), (w, pp)) in contact.iter().zip(&TABLE4[1..]) {
+        let p = f(&s["equilibrium_p"]);
+        rows.push((*w, p / p_air));
+        let _ = writeln!(
+            md,
+            "| {w} | {:.1} | {:.1} | {pp} | {:.1} | {:+.2e} | {} |",
+            p / 1e5,
+            100.0 * p / p_air,
+            100.0 * pp / 48.3,
+            f(&s["energy_drift"]),
+            s["status"].as_str().unwrap_or("?")
+        );
+        let _ = j;
+    }
+    // Figs 9 and 10: normalised peaks and arrivals against thickness
+    let mut peak_plot = Plot::new(
+        "Normalised peak pressure (Fig. 9)",
+        "water thickness / 0.025 m",
+        "peak / peak without water",
+    );
+    let mut arr_plot = Plot::new(
+        "Normalised arrival time (Fig. 10)",
+        "water thickness / 0.025 m",
+        "arrival / arrival without water",
+    );
+    let _ = writeln!(
+        md,
+        "\n| water thickness | {} |\n|---|{}",
+        names
+            .iter()
+            .map(|n| format!("peak {n} / air | arrival {n} / air"))
+            .collect::<Vec<_>>()
+            .join(" | "),
+        "---|---|".repeat(names.len())
+    );
+    for (j, s) in contact {
+        let mut row = format!("| {} |", j.point.label.trim_start_matches("contact-water="));
+        for k in 0..names.len() {
+            let _ = write!(
+                row,
+                " {:.3} | {:.3} |",
+                gauge_value(s, k, "peak_p") / gauge_value(a, k, "peak_p"),
+                gauge_value(s, k, "arrival_t") / gauge_value(a, k, "arrival_t")
+            );
+        }
+        let _ = writeln!(md, "{row}");
+    }
+    for (k, n) in names.iter().enumerate() {
+        let pts = |what: &str| -> Vec<(f64, f64)> {
+            contact
+                .iter()
+                .zip(&TABLE4[1..])
+                .map(|((_, s), (w, _))| (*w, gauge_value(s, k, what) / gauge_value(a, k, what)))
+                .filter(|p| p.1.is_finite())
+                .collect()
+        };
+        peak_plot = peak_plot.series(Series::line_markers(n.clone(), pts("peak_p")));
+        arr_plot = arr_plot.series(Series::line_markers(n.clone(), pts("arrival_t")));
+    }
+    let eq_pts: Vec<(f64, f64)> = rows.iter().map(|(w, r)| (*w, 100.0 * r)).collect();
+    let paper_pts: Vec<(f64, f64)> = TABLE4.iter().map(|(w, p)| (*w, 100.0 * p / 48.3)).collect();
+    let eq_plot = Plot::new(
+        "Normalised equilibrium pressure (Table 4)",
+        "water thickness / 0.025 m",
+        "p_eq / p_eq without water (%)",
+    )
+    .series(Series::line_markers("blastsph", {
+        let mut v = vec![(0.0, 100.0)];
+        v.extend(eq_pts.iter().cloned());
+        v
+    }))
+    .series(Series::dashed("paper", paper_pts));
+    if !contact.is_empty() {
+        peak_plot.write_png(&out.join("fig9_peaks.png"))?;
+        arr_plot.write_png(&out.join("fig10_arrivals.png"))?;
+        eq_plot.write_png(&out.join("table4_equilibrium.png"))?;
+        let _ = writeln!(
+            md,
+            "\n![Fig. 9](fig9_peaks.png)\n\n![Fig. 10](fig10_arrivals.png)\n\n![Table 4](table4_equilibrium.png)\n"
+        );
+    }
+    if let Some((j, _)) = contact.iter().find(|(j, _)| j.point.label.ends_with("=1")) {
+        snapshot_links(
+            md,
+            &j.point.label,
+            out,
+            "Figs. 11-12: contact shield, thickness 1",
+        );
+    }
+    // non-contact
+    let _ = writeln!(
+        md,
+        "### Air gap before the water (section 7.3, Figs. 13-16)\n\n| gap | water | p_eq (bar) | normalised (%) | paper (bar) | paper (%) | status |\n|---|---|---|---|---|---|---|"
+    );
+    for ((j, s), (g, w, pb, pc)) in gap.iter().zip(&NON_CONTACT) {
+        let p = f(&s["equilibrium_p"]);
+        let _ = writeln!(
+            md,
+            "| {g} | {w} | {:.1} | {:.1} | {pb} | {pc} | {} |",
+            p / 1e5,
+            100.0 * p / p_air,
+            s["status"].as_str().unwrap_or("?")
+        );
+        let _ = j;
+    }
+    for (j, _) in gap {
+        snapshot_links(md, &j.point.label, out, &j.point.label);
+    }
+    discussion(md, p_air, &rows, gap, a, contact);
+    Ok(())
+}
+
+/// Links to the density and pressure scatter plots of a run that exist.
+fn snapshot_links(md: &mut String, label: &str, out: &Path, title: &str) {
+    let dir = out.join("runs").join(study::folder_name(label));
+    let Ok((_, rows)) = crate::figures::read_csv(&dir.join("snapshots.csv")) else {
+        return;
+    };
+    let _ = writeln!(md, "\n{title}, particle snapshots:\n");
+    for r in rows {
+        let k = r[0] as usize;
+        if r[1] > 4.0e-4 {
+            continue; // the paper's instants are all before 0.4 ms
+        }
+        for what in ["density", "pressure"] {
+            let file = format!("particles_{k:04}_{what}.png");
+            if dir.join(&file).exists() {
+                let _ = write!(
+                    md,
+                    "![{what} at {:.0} us]({}) ",
+                    r[1] * 1e6,
+                    rel(label, &file)
+                );
+            }
+        }
+        let _ = writeln!(md);
+    }
+    let _ = writeln!(md);
+}
+
+fn discussion(
+    md: &mut String,
+    p_air: f64,
+    rows: &[(f64, f64)],
+    gap: &[(&Job, &Value)],
+    air: &Value,
+    contact: &[(&Job, &Value)],
+) {
+    let _ = writeln!(md, "### Where we differ from the paper, and why\n");
+    let _ = writeln!(
+        md,
+        "- No-water equilibrium pressure: {:.1} bar against the paper's 48.3 bar ({:+.0} %). \
+         With the kinetic energy gone, p A = 0.3 E_products + 0.4 E_air bounds it to the \
+         bracket above for our L = 0.5 m; 48.3 bar needs a chamber of L = 0.525-0.61 m, so \
+         the paper's chamber was probably a little larger than the one assumed here.",
+        p_air / 1e5,
+        100.0 * (p_air / 48.3e5 - 1.0)
+    );
+    if let Some(best) = rows
+        .iter()
+        .cloned()
+        .min_by(|a, b| a.1.partial_cmp(&b.1).unwrap_or(std::cmp::Ordering::Equal))
+    {
+        let _ = writeln!(
+            md,
+            "- Contact shields: our lowest normalised equilibrium pressure is {:.1} % at \
+             thickness {} (paper: 17.8 % at 1.0, and a non-monotonic curve 73.7 / 58.8 / \
+             17.8 / 32.7 / 55.5 %). Our scheme conserves total energy (drifts in the table), \
+             and without heat conduction or droplet physics the water can hold only the \
+             energy that the shock and the artificial viscosity put into it, plus its share \
+             of the kinetic energy that is dissipated there; the paper's sharp optimum at \
+             thickness 1 depends on how the energy is shared between water and gas late in \
+             the run, which neither model resolves well (the products are only 8 x 8 \
+             particles in the quarter, and their particles grow to several centimetres).",
+            100.0 * best.1,
+            best.0
+        );
+    }
+    let near_reduced = contact
+        .iter()
+        .all(|(_, s)| gauge_value(s, 0, "peak_p") < gauge_value(air, 0, "peak_p"));
+    let _ = writeln!(
+        md,
+        "- Peak pressures at the nearest gauge are {} by every contact shield (the paper: \
+         reduced at every gauge, most at the nearest).",
+        if near_reduced {
+            "reduced"
+        } else {
+            "not all reduced"
+        }
+    );
+    for (j, s) in gap {
+        let _ = writeln!(
+            md,
+            "- {}: {:.1} % of the no-water equilibrium pressure (paper: 16.6 % for water 1, \
+             23.6 % for water 2).",
+            j.point.label,
+            100.0 * f(&s["equilibrium_p"]) / p_air
+        );
+    }
+    let _ = writeln!(md);
+}

@@ -1,0 +1,105 @@
+//! The confined-chamber studies (paper section 7) on a coarser grid than the paper's
+//! 100 x 100, so that CI stays fast: what water must do to the blast, and the bookkeeping
+//! every chamber run must get right (conservation, no particle leaving the chamber, exact
+//! material masses from the layer geometry).
+
+use blastsph::case::CaseSource;
+use blastsph::study::{self, Point};
+use serde_json::Value;
+
+/// Cells per axis of the quarter chamber in these tests (the paper: 100).
+const CELLS: usize = 50;
+/// Shield thicknesses (units of the charge half-thickness 0.025 m) tested.
+const WATER: [f64; 3] = [0.4, 1.0, 1.8];
+
+fn runs() -> (Value, Vec<Value>) {
+    let out = std::env::temp_dir().join(format!("blastsph-chamber-test-{}", std::process::id()));
+    let src = CaseSource::resolve("chamber-contact").unwrap();
+    let mut points = vec![Point {
+        label: "water=0".into(),
+        overrides: vec![format!("chamber.cells={CELLS}"), "chamber.water=0".into()],
+    }];
+    for w in WATER {
+        points.push(Point {
+            label: format!("water={w}"),
+            overrides: vec![
+                format!("chamber.cells={CELLS}"),
+                format!("chamber.water={w}"),
+            ],
+        });
+    }
+    let threads = 1;
+    let jobs = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, 4);
+    let mut s = study::run_all(&src, &points, &out, jobs, threads).unwrap();
+    let _ = std::fs::remove_dir_all(&out);
+    let air = s.remove(0);
+    (air, s)
+}
+
+fn gauge(s: &Value, k: usize, what: &str) -> f64 {
+    s["gauges"][k][what].as_f64().unwrap_or(f64::NAN)
+}
+
+#[test]
+fn water_mitigates_the_blast_in_the_chamber() {
+    let (air, water) = runs();
+    let a = 0.025;
+    for (s, w) in std::iter::once((&air, 0.0)).chain(water.iter().zip(WATER)) {
+        let label = format!("water {w}");
+        assert_eq!(s["status"], "completed", "{label}: {}", s["error"]);
+        // energy conserved within 2 % (the bound), no particle outside the chamber
+        let drift = s["energy_drift"].as_f64().unwrap();
+        assert!(drift.abs() < 0.02, "{label}: energy drift {drift}");
+        assert_eq!(s["escaped_particles"], 0, "{label}");
+        // the masses follow from the layer geometry (interfaces on cell edges)
+        let m = &s["mass_by_material"];
+        let tnt = 1630.0 * a * a;
+        assert!(
+            (m["tnt"].as_f64().unwrap() - tnt).abs() < 1e-9 * tnt,
+            "{label}"
+        );
+        if w > 0.0 {
+            let edge = a * (1.0 + w);
+            let mw = 1000.0 * (edge * edge - a * a);
+            assert!(
+                (m["water"].as_f64().unwrap() - mw).abs() < 1e-9 * mw,
+                "{label}: water mass {} vs {mw}",
+                m["water"]
+            );
+        }
+        assert!(
+            s["equilibrium_p"].as_f64().is_some_and(|p| p > 1.0e5),
+            "{label}: no equilibrium pressure"
+        );
+    }
+    let p_air = air["equilibrium_p"].as_f64().unwrap();
+    for (s, w) in water.iter().zip(WATER) {
+        // water lowers the equilibrium gas pressure
+        let p = s["equilibrium_p"].as_f64().unwrap();
+        assert!(
+            p < p_air,
+            "water {w}: p_eq {p} not below the no-water {p_air}"
+        );
+        // and the peak at the nearest gauge (0, 0.1)
+        let (pk, pk_air) = (gauge(s, 0, "peak_p"), gauge(&air, 0, "peak_p"));
+        assert!(
+            pk < pk_air,
+            "water {w}: nearest peak {pk} not below {pk_air}"
+        );
+    }
+    // the shock arrives later behind thicker water, at every gauge
+    let n = air["gauges"].as_array().unwrap().len();
+    for k in 0..n {
+        let mut prev = gauge(&air, k, "arrival_t");
+        for (s, w) in water.iter().zip(WATER) {
+            let t = gauge(s, k, "arrival_t");
+            assert!(
+                t > prev,
+                "gauge {k}: arrival {t} behind water {w} not later than {prev}"
+            );
+            prev = t;
+        }
+    }
+}
