@@ -1340,6 +1340,40 @@ mod tests {
     }
 
     #[test]
+    fn chamber_case_generates_exact_layers_and_checks_its_keys() {
+        let s = CaseSource::resolve("chamber-contact").unwrap();
+        for w in [0.4, 1.0, 1.8] {
+            let c = s.parse(&[format!("chamber.water={w}")]).unwrap();
+            let b = s.build::<2>(&c).unwrap();
+            assert_eq!(b.sim.particles.n_real, 100 * 100);
+            let m = b.sim.mass_by_material();
+            let names: Vec<&str> = b.sim.materials.iter().map(|m| m.name.as_str()).collect();
+            let mass = |n: &str| m[names.iter().position(|&x| x == n).unwrap()];
+            let (a, edge) = (0.025, 0.025 * (1.0 + w));
+            assert!((mass("tnt") - 1630.0 * a * a).abs() < 1e-12);
+            let water = 1000.0 * (edge * edge - a * a);
+            assert!((mass("water") - water).abs() < 1e-12 * water.max(1.0));
+            // the gas fills the rest of the 0.5 m x 0.5 m quarter at 1 kg/m^3
+            assert!((mass("air") - (0.25 - edge * edge)).abs() < 1e-12);
+        }
+        // [chamber] with explicit regions, a shield beyond the wall, a comma in a gauge name
+        let e = s.parse(&["chamber.water=30".into()]).unwrap_err();
+        assert_eq!(e.key, "chamber.water", "{e}");
+        let text = format!(
+            "{}\n[[gauges]]\nname = \"a, b\"\nposition = [0.0, 0.1]\n",
+            s.text
+        );
+        let e = src(&text).parse(&[]).unwrap_err();
+        assert_eq!(e.key, "gauges[0].name", "{e}");
+        let text = format!(
+            "{}\n[[regions]]\nmaterial = \"air\"\nshape = {{ type = \"box\", min = [0.0, 0.0], max = [0.1, 0.1] }}\n",
+            s.text
+        );
+        let e = src(&text).parse(&[]).unwrap_err();
+        assert_eq!(e.key, "chamber", "{e}");
+    }
+
+    #[test]
     fn pressure_is_converted_through_the_eos() {
         let m = material::builtin("air").unwrap();
         let e = energy_for_pressure(&m, 1.0, 1e5).unwrap();
