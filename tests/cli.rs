@@ -117,3 +117,55 @@ fn run_writes_all_outputs() {
         .extension()
         .is_some_and(|x| x == "tmp")));
 }
+
+/// `sweep` runs every value, normalises by the reference run and rejects a bad key before
+/// running anything.
+#[test]
+fn sweep_tabulates_against_the_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("sweep");
+    let out = blastsph()
+        .args([
+            "sweep",
+            "sod",
+            "--param",
+            "particles.n=200,400",
+            "--reference",
+            "particles.n=100",
+            "--out",
+            out_dir.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(out_dir.join("sweep.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), 4, "{csv}"); // header, reference, two values
+    let head: Vec<&str> = rows[0].split(',').collect();
+    let k = head.iter().position(|h| *h == "peak x0.7 / ref").unwrap();
+    assert_eq!(rows[1].split(',').nth(k), Some("1.0000"));
+    // the shock tube gets sharper with more particles: the ratio is a real number here
+    let r: f64 = rows[3].split(',').nth(k).unwrap().parse().unwrap();
+    assert!(r > 0.5 && r < 2.0, "{r}");
+    assert!(out_dir.join("sweep.md").exists());
+    // a key the case does not have: an error naming it, and no run folder
+    let bad_dir = dir.path().join("bad");
+    let out = blastsph()
+        .args([
+            "sweep",
+            "sod",
+            "--param",
+            "particles.nn=1,2",
+            "--out",
+            bad_dir.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("nn"));
+    assert!(!bad_dir.join("particles.nn=1").exists());
+}
