@@ -64,6 +64,9 @@ pub struct Counters {
     pub e_clipped: u64,
     /// Particle updates whose pressure was clipped by a cavitation cut-off.
     pub p_clipped: u64,
+    /// Energy added by clipping negative internal energies at zero, J/m^(3-d) (planar
+    /// mass, without the quasi-1D shell factor).
+    pub e_clip_energy: f64,
     /// Hybrid density: particle updates given the same-material summation density
     /// (interior particles, and interface particles whose continuity density fell below it).
     pub rho_resummed: u64,
@@ -434,7 +437,18 @@ impl<const D: usize> Simulation<D> {
         let hybrid = self.scheme.density == sph::DensityMode::Hybrid;
         if summation || reinit || hybrid {
             if hybrid {
-                self.hybrid = sph::hybrid_targets(&self.particles, &self.neighbours);
+                let cap: Vec<f64> = self
+                    .materials
+                    .iter()
+                    .map(|m| {
+                        if m.eos.is_gas() {
+                            f64::NAN
+                        } else {
+                            m.rho0.unwrap_or(f64::INFINITY)
+                        }
+                    })
+                    .collect();
+                self.hybrid = sph::hybrid_targets(&self.particles, &self.neighbours, &cap);
                 let n = self.particles.n_real;
                 let changed = sph::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
                 self.counters.rho_resummed += changed as u64;
@@ -603,6 +617,7 @@ impl<const D: usize> Simulation<D> {
         self.evaluate();
         let p = &mut self.particles;
         let mut clipped = 0;
+        let mut clip_energy = 0.0;
         // With summation density the density is a function of the positions: `evaluate`
         // has just computed it at x(n+1), and it must not be overwritten by the
         // continuity-integrated value (which would make the summation density a mere
@@ -618,10 +633,12 @@ impl<const D: usize> Simulation<D> {
             }
             p.e[i] = self.e_half[i] + half * r.de;
             if p.e[i] < 0.0 {
+                clip_energy -= p.m[i] * p.e[i];
                 p.e[i] = 0.0;
                 clipped += 1;
             }
         }
+        self.counters.e_clip_energy += clip_energy;
         self.counters.e_clipped += clipped;
         if self.scheme.density == sph::DensityMode::Hybrid {
             // the closing kick must not undo the summation bound of the evaluation at x(n+1)

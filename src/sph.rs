@@ -31,7 +31,12 @@ pub enum DensityMode {
     /// material wherever all of a particle's neighbours are of its own material, and never
     /// below that summation density at an interface (where it covers only part of the
     /// kernel, so it is a lower bound: an outer products particle racing ahead of the rest
-    /// into light air otherwise sees its continuity density fall to zero). Keeps 1000:1 interfaces sharp (and a
+    /// into light air otherwise sees its continuity density fall to zero). In a liquid only
+    /// the floor applies, capped at the liquid's reference density (it catches the spray of
+    /// a cavitated shield, whose continuity density otherwise falls to zero): a reset
+    /// changes the density without the pressure work, and for the stiff water EOS the
+    /// later expansion then drains the internal energy below zero (the clipping at zero was
+    /// measured to create 94 % of a shielded chamber's energy error). Keeps 1000:1 interfaces sharp (and a
     /// light particle among heavy ones keeps its own small volume) while the interior of
     /// each material stays consistent with the particle distribution: the continuity
     /// density alone lets the nearly empty, expanding products core of a chamber run to
@@ -524,20 +529,30 @@ pub fn sum_density<const D: usize>(
             p.n_real
         }
         DensityMode::Hybrid => {
-            let t = hybrid_targets(p, nl);
+            let t = hybrid_targets(p, nl, &[]);
             apply_hybrid(&mut p.rho[..p.n_real], &t)
         }
     }
 }
 
 /// [`DensityMode::Hybrid`]: for every real particle, its same-material summation density
-/// and whether all of its neighbours are of its own material (interior).
-pub fn hybrid_targets<const D: usize>(p: &Particles<D>, nl: &NeighbourList) -> Vec<(f64, bool)> {
+/// and whether it is to take it outright (all of its neighbours are of its own material).
+/// A material with a finite `liquid_cap[mat]` (kg/m^3) only gets the floor, and never above
+/// the cap (its reference density, where the liquid's pressure is about zero).
+pub fn hybrid_targets<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    liquid_cap: &[f64],
+) -> Vec<(f64, bool)> {
     (0..p.n_real)
         .into_par_iter()
         .with_min_len(128)
         .map(|i| {
             let mi = p.mat[i];
+            let cap = liquid_cap.get(mi as usize).copied().unwrap_or(f64::NAN);
+            if cap.is_finite() {
+                return (same_material_sums(p, nl, i).0.min(cap), false);
+            }
             let sum = same_material_sums(p, nl, i).0;
             (sum, nl.of(i).iter().all(|&j| p.mat[j as usize] == mi))
         })
