@@ -43,8 +43,9 @@ fn gauge(s: &Value, k: usize, what: &str) -> f64 {
 }
 
 #[test]
-#[ignore = "not met yet: with water the chamber gains energy (6.2 % at water 0.4 on 50 x 50 \
-            cells, Courant 0.15); see README, Confined chamber. Run with --ignored (10 min)."]
+#[ignore = "not met yet: energy is conserved (< 1 %) but with water the gauges see water-hammer \
+            spikes (1.3 GPa at water 0.4) and p_eq is not below the no-water run; see README, \
+            Confined chamber. Run with --ignored (10 min on 2 cores)."]
 fn water_mitigates_the_blast_in_the_chamber() {
     let (air, water) = runs();
     let a = 0.025;
