@@ -312,7 +312,7 @@ fn chamber_section(
         a["status"].as_str().unwrap_or("?")
     );
     let mut rows = Vec::new();
-    for ((j, s), (w, pp)) in contact.iter().zip(&TABLE4[1..]) {
+    for ((_, s), (w, pp)) in contact.iter().zip(&TABLE4[1..]) {
         let p = f(&s["equilibrium_p"]);
         rows.push((*w, p / p_air));
         let _ = writeln!(
@@ -324,7 +324,6 @@ fn chamber_section(
             f(&s["energy_drift"]),
             s["status"].as_str().unwrap_or("?")
         );
-        let _ = j;
     }
     // Figs 9 and 10: normalised peaks and arrivals against thickness
     let mut peak_plot = Plot::new(
@@ -406,7 +405,7 @@ fn chamber_section(
         md,
         "### Air gap before the water (section 7.3, Figs. 13-16)\n\n| gap | water | p_eq (bar) | normalised (%) | paper (bar) | paper (%) | status |\n|---|---|---|---|---|---|---|"
     );
-    for ((j, s), (g, w, pb, pc)) in gap.iter().zip(&NON_CONTACT) {
+    for ((_, s), (g, w, pb, pc)) in gap.iter().zip(&NON_CONTACT) {
         let p = f(&s["equilibrium_p"]);
         let _ = writeln!(
             md,
@@ -415,7 +414,6 @@ fn chamber_section(
             100.0 * p / p_air,
             s["status"].as_str().unwrap_or("?")
         );
-        let _ = j;
     }
     for (j, _) in gap {
         snapshot_links(md, &j.point.label, out, &j.point.label);

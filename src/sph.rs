@@ -511,27 +511,13 @@ pub fn number_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList) 
     p.rho[..n].copy_from_slice(&rho);
 }
 
-/// The kernel-sum density of `mode` (no-op for the continuity density). Returns how many
-/// particles were given the summation density.
-pub fn sum_density<const D: usize>(
-    mode: DensityMode,
-    p: &mut Particles<D>,
-    nl: &NeighbourList,
-) -> usize {
+/// The kernel-sum density of a [`DensityMode::is_summation`] mode (no-op for the others:
+/// the hybrid density goes through [`hybrid_targets`] and [`apply_hybrid`]).
+pub fn sum_density<const D: usize>(mode: DensityMode, p: &mut Particles<D>, nl: &NeighbourList) {
     match mode {
-        DensityMode::Continuity => 0,
-        DensityMode::Summation => {
-            summation_density(p, nl);
-            p.n_real
-        }
-        DensityMode::Number => {
-            number_density(p, nl);
-            p.n_real
-        }
-        DensityMode::Hybrid => {
-            let t = hybrid_targets(p, nl, &[]);
-            apply_hybrid(&mut p.rho[..p.n_real], &t)
-        }
+        DensityMode::Summation => summation_density(p, nl),
+        DensityMode::Number => number_density(p, nl),
+        DensityMode::Continuity | DensityMode::Hybrid => {}
     }
 }
 
