@@ -322,6 +322,13 @@ pub struct Blast {
 pub struct Gauge {
     pub name: String,
     pub position: Vec<f64>,
+    /// Materials the gauge sees (names of `[materials]`; empty = all): the gauge reads the
+    /// Shepard interpolation `p(x) = sum_j V_j p_j W_j / sum_j V_j W_j` over particles of
+    /// these materials only. The chamber's gauges see the chamber gas (air) only: an air
+    /// blast gauge, blind to water spray and to the few unexpanded products particles
+    /// (see README, Confined chamber) passing over it.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub materials: Vec<String>,
 }
 
 impl Shape {
@@ -784,6 +791,22 @@ impl CaseSource {
                     ),
                 ));
             }
+            if let Some(bad) = g
+                .materials
+                .iter()
+                .find(|n| !mats.iter().any(|m| &m.name == *n))
+            {
+                return Err(self.err(
+                    &format!("gauges[{k}].materials"),
+                    format!(
+                        "unknown material `{bad}`; known: {}",
+                        mats.iter()
+                            .map(|m| m.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ));
+            }
         }
         Ok(())
     }
@@ -975,7 +998,9 @@ fn arr<const D: usize>(v: &[f64]) -> Vector<D> {
 pub struct Built<const D: usize> {
     pub sim: Simulation<D>,
     pub case: Case,
-    pub gauges: Vec<(String, Vector<D>)>,
+    /// Name, position and, when the gauge is restricted, the mask over the simulation's
+    /// materials that it sees.
+    pub gauges: Vec<(String, Vector<D>, Option<Vec<bool>>)>,
     /// Snapshot times, s, sorted, ending with `time.end`.
     pub output_times: Vec<f64>,
     pub domain_min: Vector<D>,
@@ -1179,13 +1204,22 @@ impl CaseSource {
         output_times.push(case.time.end);
         output_times.sort_by(|a, b| a.partial_cmp(b).unwrap());
         output_times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * case.time.end);
+        let gauges = case
+            .gauges
+            .iter()
+            .map(|g| {
+                let mask = (!g.materials.is_empty()).then(|| {
+                    sim.materials
+                        .iter()
+                        .map(|m| g.materials.contains(&m.name))
+                        .collect()
+                });
+                (g.name.clone(), arr::<D>(&g.position), mask)
+            })
+            .collect();
         Ok(Built {
             sim,
-            gauges: case
-                .gauges
-                .iter()
-                .map(|g| (g.name.clone(), arr::<D>(&g.position)))
-                .collect(),
+            gauges,
             output_times,
             domain_min: arr::<D>(&case.domain.min),
             domain_max: arr::<D>(&case.domain.max),
@@ -1365,6 +1399,53 @@ mod tests {
         );
         let e = src(&text).parse(&[]).unwrap_err();
         assert_eq!(e.key, "gauges[0].name", "{e}");
+        let text = format!(
+            "{}\n[[gauges]]\nname = \"a\"\nposition = [0.0, 0.1]\nmaterials = [\"aire\"]\n",
+            s.text
+        );
+        let e = src(&text).parse(&[]).unwrap_err();
+        assert_eq!(e.key, "gauges[0].materials", "{e}");
+        assert!(e.to_string().contains("aire"), "{e}");
+        // the generated gauges see the chamber gas only; a bad refinement is refused
+        let b = s.build::<2>(&s.parse(&[]).unwrap()).unwrap();
+        let air = b
+            .sim
+            .materials
+            .iter()
+            .position(|m| m.name == "air")
+            .unwrap();
+        for (_, _, mask) in &b.gauges {
+            let mask = mask.as_ref().unwrap();
+            assert!(mask[air] && mask.iter().filter(|&&x| x).count() == 1);
+        }
+        let e = s.parse(&["chamber.charge_refine=0".into()]).unwrap_err();
+        assert_eq!(e.key, "chamber.charge_refine", "{e}");
+        // refined charge: k x k particles per cell, the same TNT mass
+        let c = s.parse(&["chamber.charge_refine=3".into()]).unwrap();
+        let b = s.build::<2>(&c).unwrap();
+        let tnt = b
+            .sim
+            .materials
+            .iter()
+            .position(|m| m.name == "tnt")
+            .unwrap();
+        let n_tnt = (0..b.sim.particles.n_real)
+            .filter(|&i| b.sim.particles.mat[i] as usize == tnt)
+            .count();
+        let n_cells = crate::chamber::ChamberSpec::default()
+            .edges()
+            .iter()
+            .filter(|&&x| x > 0.0 && x <= 0.025 + 1e-12)
+            .count();
+        // a square number of particles, about 3 per cell along each axis
+        let side = (n_tnt as f64).sqrt().round() as usize;
+        assert_eq!(side * side, n_tnt);
+        assert!(
+            side.abs_diff(3 * n_cells) <= 1,
+            "{n_tnt} vs {n_cells} cells"
+        );
+        let m = b.sim.mass_by_material()[tnt];
+        assert!((m - 1630.0 * 0.025 * 0.025).abs() < 1e-12);
         let text = format!(
             "{}\n[[regions]]\nmaterial = \"air\"\nshape = {{ type = \"box\", min = [0.0, 0.0], max = [0.1, 0.1] }}\n",
             s.text

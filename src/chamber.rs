@@ -42,6 +42,17 @@ pub struct ChamberSpec {
     /// Boundary at x = L and y = L: `wall` (type-I repulsion plus mirrors, default),
     /// `symmetry` (mirrors only: a frictionless rigid wall) or `no_slip`.
     pub walls: FaceKind,
+    /// Length of the incident-shock window at each gauge, s: the gauge's peak pressure is
+    /// the largest pressure within this time after the shock's arrival (see
+    /// `GaugeTrace::incident`), so that later reflections and products or water passing
+    /// the gauge are not taken for the blast wave. 0.1 ms: shorter than the time for the
+    /// reflection from the nearest wall to come back to any of the paper's gauges.
+    pub peak_window: f64,
+    /// Beyond the paper: each charge cell split into `charge_refine` x `charge_refine`
+    /// particles (a progression with `first_cell / k` and `factor^(1/k)`, ending on the
+    /// charge surface), so that a products particle is not ~1330 times heavier than the
+    /// air particles it expands among (1 = the paper's layout).
+    pub charge_refine: usize,
 }
 
 /// How the charge is initiated.
@@ -68,6 +79,8 @@ impl Default for ChamberSpec {
             gas: "air".into(),
             initiation: Initiation::Programmed,
             walls: FaceKind::Wall,
+            peak_window: 1.0e-4,
+            charge_refine: 1,
         }
     }
 }
@@ -147,6 +160,12 @@ impl ChamberSpec {
         };
         pos("chamber.half_side", self.half_side)?;
         pos("chamber.charge", self.charge)?;
+        if !(self.peak_window > 0.0 && self.peak_window.is_finite()) {
+            return Err((
+                "chamber.peak_window",
+                format!("expected a positive time in s, got {}", self.peak_window),
+            ));
+        }
         for (k, v) in [("chamber.gap", self.gap), ("chamber.water", self.water)] {
             if !(v >= 0.0 && v.is_finite()) {
                 return Err((
@@ -162,6 +181,15 @@ impl ChamberSpec {
                     "charge + gap + water reach {} m: expected less than the chamber half side {} m",
                     self.shield_edge(),
                     self.half_side
+                ),
+            ));
+        }
+        if !(1..=16).contains(&self.charge_refine) {
+            return Err((
+                "chamber.charge_refine",
+                format!(
+                    "expected 1 to 16 particles per charge cell and axis, got {}",
+                    self.charge_refine
                 ),
             ));
         }
@@ -225,6 +253,15 @@ impl ChamberSpec {
         };
         // regions in priority order: a cell inside an earlier region is not filled again
         let mut charge = region("charge", &self.explosive, self.charge);
+        if self.charge_refine > 1 {
+            let k = self.charge_refine as f64;
+            charge.layout = Layout::Stretched {
+                origin: vec![0.0, 0.0],
+                spacing: self.first_cell() / k,
+                factor: self.factor.powf(1.0 / k),
+                breaks: vec![self.charge],
+            };
+        }
         charge.detonation = Some(match self.initiation {
             Initiation::Programmed => Detonation::Programmed {
                 point: vec![0.0, 0.0],
@@ -245,6 +282,7 @@ impl ChamberSpec {
             .map(|(n, x)| Gauge {
                 name: n.to_string(),
                 position: x.to_vec(),
+                materials: vec![self.gas.clone()],
             })
             .collect();
         Expanded {

@@ -122,8 +122,9 @@ pub struct Simulation<const D: usize> {
     e_half: Vec<f64>,
     /// Smallest stable step of the particles under the wall repulsion, s, and which.
     wall_dt: (f64, usize),
-    /// Constant range `r0` (m) of the wall repulsion per real particle, and its `D`, m^2/s^2.
-    wall_r0: Vec<f64>,
+    /// Constant range `r0` (m) of the wall repulsion (0 until the first evaluation), and
+    /// its `D`, m^2/s^2.
+    wall_r0: f64,
     wall_d: f64,
     /// Power of the wall repulsion at the current state, W/m^(3-d).
     wall_power: f64,
@@ -172,7 +173,7 @@ impl<const D: usize> Simulation<D> {
             e_half: Vec::new(),
             hybrid: Vec::new(),
             wall_dt: (f64::INFINITY, 0),
-            wall_r0: Vec::new(),
+            wall_r0: 0.0,
             wall_d: 0.0,
             wall_power: 0.0,
             wall_work: 0.0,
@@ -235,12 +236,19 @@ impl<const D: usize> Simulation<D> {
     /// Adds the type-I wall force (crate::boundary::wall_repulsion) to the real particles'
     /// accelerations. The force must be conservative, or a chamber gains energy at every
     /// wall reflection (measured: +50 % in 250 us with `r0 = h/3` and `D` the running
-    /// maximum of `|v|^2 + c^2`), so both parameters are constants: `r0_i = h_i(0)/6` (the
-    /// mirrors carry the wall pressure; the repulsion is a last barrier that lets the first
-    /// layer compress to a third of its initial spacing from the wall) and `D` the square of
-    /// the largest detonation velocity (else of the largest initial sound speed, at least
-    /// 1 m/s). The step resolves the force with the distance to the wall ("wall repulsion"
-    /// in the step limiter).
+    /// maximum of `|v|^2 + c^2`), so both parameters are constants: `r0` is a property of
+    /// the walls, `h(0)/6` of the particles that start next to a wall (the smallest; the
+    /// mirrors carry the wall pressure, the repulsion is a last barrier that lets the first
+    /// layer compress to a third of its initial spacing from the wall), the same for every
+    /// particle (with each particle's own `h(0)/6`, finely resolved products particles got a
+    /// range 8 times shorter and a stiffness 8 times higher, and the chamber gained 5 % of
+    /// its energy in kicks at the wall), and `D` the square of the largest detonation
+    /// velocity (else of the largest initial sound speed, at least 1 m/s). The step
+    /// resolves the force ("wall repulsion" in the step limiter): no approaching particle
+    /// moves more than a fraction xi of its distance to the repulsion's onset in one step,
+    /// and within the repulsion the step is at most `1/omega = r0/sqrt(8 D)` (half the
+    /// leapfrog's stability limit for the force's linear rise `8 D (r0 - r)/r0^2` at its
+    /// onset) and at most `xi sqrt(r/a)`.
     fn apply_wall_repulsion(&mut self) {
         self.wall_dt = (f64::INFINITY, 0);
         if !self
@@ -251,8 +259,26 @@ impl<const D: usize> Simulation<D> {
             return;
         }
         let p = &self.particles;
-        if self.wall_r0.len() != p.n_real {
-            self.wall_r0 = p.h[..p.n_real].iter().map(|h| h / 6.0).collect();
+        if self.wall_r0 == 0.0 {
+            let walls: Vec<&boundary::Plane> = self
+                .planes
+                .iter()
+                .filter(|pl| pl.kind == boundary::FaceKind::Wall)
+                .collect();
+            let near = (0..p.n_real)
+                .filter(|&i| {
+                    walls
+                        .iter()
+                        .any(|pl| pl.depth(p.x[i][pl.axis]) < 2.0 * p.h[i])
+                })
+                .map(|i| p.h[i])
+                .fold(f64::INFINITY, f64::min);
+            let any = p.h[..p.n_real]
+                .iter()
+                .cloned()
+                .fold(f64::INFINITY, f64::min);
+            let h0 = if near.is_finite() { near } else { any };
+            self.wall_r0 = if h0.is_finite() { h0 / 6.0 } else { 0.0 };
             let det = self
                 .materials
                 .iter()
@@ -262,6 +288,8 @@ impl<const D: usize> Simulation<D> {
             self.wall_d = if det > 0.0 { det * det } else { c0 * c0 };
         }
         let xi = self.stepping.courant;
+        let r0 = self.wall_r0;
+        let t_stiff = r0 / (8.0 * self.wall_d).sqrt();
         let mut power = 0.0;
         for pl in self
             .planes
@@ -278,16 +306,16 @@ impl<const D: usize> Simulation<D> {
                 } else {
                     -p.v[i][pl.axis]
                 };
-                if r < 2.0 * p.h[i] && toward > 0.0 {
-                    let dt = xi * r / toward;
+                if r < 2.0 * p.h[i].max(r0) && toward > 0.0 {
+                    let dt = (xi * (r - r0) / toward).max(t_stiff);
                     if dt < self.wall_dt.0 {
                         self.wall_dt = (dt, i);
                     }
                 }
-                let a = boundary::wall_repulsion(r, self.wall_r0[i], self.wall_d);
+                let a = boundary::wall_repulsion(r, r0, self.wall_d);
                 if a != 0.0 {
-                    // and resolve the repulsion itself with the distance to the wall
-                    let dt = xi * (r / a).sqrt();
+                    // and resolve the repulsion itself: its stiffness and the distance
+                    let dt = (xi * (r / a).sqrt()).min(t_stiff);
                     if dt < self.wall_dt.0 {
                         self.wall_dt = (dt, i);
                     }
@@ -694,13 +722,14 @@ impl<const D: usize> Simulation<D> {
     /// SPH interpolation of the pressure at point `q` (Shepard-normalised eq. (9)):
     /// `p(q) = sum_j V_j p_j W(q - x_j, h_j) / sum_j V_j W(q - x_j, h_j)`, `V_j = m_j/rho_j`.
     /// Uses the grid of the last evaluation; returns `None` when no particle covers `q`.
-    pub fn interpolate_pressure(&self, q: &Vector<D>) -> Option<f64> {
+    /// With `only`, a mask over the materials, only particles of the marked materials count.
+    pub fn interpolate_pressure(&self, q: &Vector<D>, only: Option<&[bool]>) -> Option<f64> {
         let p = &self.particles;
         let mut num = 0.0;
         let mut den = 0.0;
         self.grid.for_each_within(q, 2.0 * self.h_max, |j, _, r2| {
             let h = p.h[j];
-            if r2 < 4.0 * h * h {
+            if r2 < 4.0 * h * h && only.is_none_or(|m| m[p.mat[j] as usize]) {
                 let w = p.m[j] / p.rho[j] * crate::kernel::w::<D>(r2.sqrt(), h);
                 num += w * p.p[j];
                 den += w;

@@ -283,6 +283,12 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             }
             let md = table.write(&out, "sweep")?;
             println!("{md}");
+            if let Some(r) = refs {
+                println!("relative to the reference ({}):", reference.join(" "));
+                for line in blastsph::study::ratio_summary(pts, rest, r) {
+                    println!("  {line}");
+                }
+            }
             println!(
                 "tables: {} and {}",
                 out.join("sweep.csv").display(),

@@ -86,20 +86,25 @@ pub fn reproduce(opts: &PaperOptions) -> anyhow::Result<PathBuf> {
             cs(&[format!("chamber.gap={g}"), format!("chamber.water={w}")]),
         ));
     }
-    // one pool of runs for all cases: group by case source
-    let mut summaries: Vec<Option<Value>> = vec![None; jobs.len()];
-    let mut cases: Vec<&str> = jobs.iter().map(|j| j.case).collect();
-    cases.dedup();
-    // the longest runs (chamber) first would balance better; simplicity wins here: all
-    // runs of one case source run together, `jobs` at a time
-    for case in cases {
-        let src = CaseSource::resolve(case)?;
-        let idx: Vec<usize> = (0..jobs.len()).filter(|&k| jobs[k].case == case).collect();
-        let pts: Vec<Point> = idx.iter().map(|&k| jobs[k].point.clone()).collect();
-        let res = study::run_all(&src, &pts, &opts.out.join("runs"), opts.jobs, opts.threads)?;
-        for (k, s) in idx.into_iter().zip(res) {
-            summaries[k] = Some(s);
+    // one pool of runs for all cases, `jobs` at a time, the long chamber runs first so that
+    // the short ones fill the gaps at the end
+    let mut sources: Vec<(&str, CaseSource)> = Vec::new();
+    for j in &jobs {
+        if !sources.iter().any(|(c, _)| *c == j.case) {
+            sources.push((j.case, CaseSource::resolve(j.case)?));
         }
+    }
+    let src_of = |case: &str| &sources.iter().find(|(c, _)| *c == case).unwrap().1;
+    let mut order: Vec<usize> = (0..jobs.len()).collect();
+    order.sort_by_key(|&k| !jobs[k].case.starts_with("chamber"));
+    let runs: Vec<(&CaseSource, Point)> = order
+        .iter()
+        .map(|&k| (src_of(jobs[k].case), jobs[k].point.clone()))
+        .collect();
+    let res = study::run_many(&runs, &opts.out.join("runs"), opts.jobs, opts.threads)?;
+    let mut summaries: Vec<Option<Value>> = vec![None; jobs.len()];
+    for (k, s) in order.into_iter().zip(res) {
+        summaries[k] = Some(s);
     }
     let get = |key: &str| -> Vec<(&Job, &Value)> {
         jobs.iter()
@@ -260,10 +265,16 @@ fn chamber_section(
     let _ = writeln!(
         md,
         "Chamber: quarter model, walls at x = y = L = 0.5 m (REFERENCE.md section 4; the paper \
-         does not give the size), {} particles, programmed burn from the centre. The \
-         equilibrium pressure is the window mean of the volume-averaged gas pressure once its \
-         spatial spread and its variation over the window stay within the tolerance \
-         (`crate::analysis::equilibrium`).\n",
+         does not give the size), {} particles, programmed burn from the centre. The gauges \
+         read the chamber air only (Shepard interpolation over the air particles: blind to \
+         water spray and to the few unexpanded products particles passing over them; a gap \
+         in a trace is a time when no air covers the gauge). Arrival: the first time a \
+         gauge's pressure doubles; peak: the largest pressure within 0.1 ms after it (the \
+         incident shock; later reflections and late spikes are in `max_p`). The \
+         equilibrium pressure is the window mean of the mean gauge pressure once, over the \
+         trailing 0.5 ms, the gauges' spread (max - min)/mean and the mean's variation stay \
+         within 0.2 (`crate::analysis::equilibrium`); the run stops there, or at 5 ms with \
+         `settled: false` and the mean over the last window.\n",
         a["particles"]
     );
     let _ = writeln!(
@@ -459,14 +470,34 @@ fn discussion(
     contact: &[(&Job, &Value)],
 ) {
     let _ = writeln!(md, "### Where we differ from the paper, and why\n");
+    let b = &air["equilibrium"]["energy_bracket"];
+    let (lo, hi) = (f(&b["low"]), f(&b["high"]));
+    let where_ = if p_air < lo {
+        "below"
+    } else if p_air > hi {
+        "above"
+    } else {
+        "within"
+    };
     let _ = writeln!(
         md,
-        "- No-water equilibrium pressure: {:.1} bar against the paper's 48.3 bar ({:+.0} %). \
-         With the kinetic energy gone, p A = 0.3 E_products + 0.4 E_air bounds it to the \
-         bracket above for our L = 0.5 m; 48.3 bar needs a chamber of L = 0.525-0.61 m, so \
-         the paper's chamber was probably a little larger than the one assumed here.",
+        "- No-water equilibrium pressure: {:.1} bar against the paper's 48.3 bar ({:+.0} %), \
+         {where_} the energy bracket {:.1}-{:.1} bar (with the kinetic energy gone, \
+         p A = 0.3 E_products + 0.4 E_air for L = 0.5 m). The paper's 48.3 bar is below it \
+         too; it fits L = 0.525-0.61 m. Where the gauges read less than the bracket, the \
+         energy the air lacks is held by products particles that never expand: with the \
+         paper's layout a products particle is about 1330 times heavier than the air \
+         particles of the same cell size, it ends up isolated among them, and the \
+         same-material density floor m W(0, h), with h set by the air around it, keeps it \
+         at hundreds of kg/m^3 and GPa pressures (the volume-averaged gas pressure, which \
+         counts them, is {:.1} bar; kinetic energy left: {:.1e} of the total). \
+         `chamber.charge_refine` splits the charge cells (see README) to study this.",
         p_air / 1e5,
-        100.0 * (p_air / 48.3e5 - 1.0)
+        100.0 * (p_air / 48.3e5 - 1.0),
+        lo / 1e5,
+        hi / 1e5,
+        f(&air["equilibrium"]["gas_volume_average_p"]) / 1e5,
+        f(&air["equilibrium"]["kinetic_fraction"]),
     );
     if let Some(best) = rows
         .iter()
@@ -483,7 +514,8 @@ fn discussion(
              of the kinetic energy that is dissipated there; the paper's sharp optimum at \
              thickness 1 depends on how the energy is shared between water and gas late in \
              the run, which neither model resolves well (the products are only 8 x 8 \
-             particles in the quarter, and their particles grow to several centimetres).",
+             particles in the quarter at 100 x 100, 3 x 3 at 50 x 50, and their particles \
+             stay compressed, see above).",
             100.0 * best.1,
             best.0
         );

@@ -66,6 +66,35 @@ impl GaugeTrace {
         };
         Some(t[k - 1] + f * (t[k] - t[k - 1]))
     }
+
+    /// The incident shock (chamber gauges): its arrival time, s, the first time the
+    /// pressure reaches twice its initial value (linearly interpolated between samples),
+    /// and its peak, Pa, the largest pressure within `window` s after the arrival.
+    /// `None` when the pressure never doubles.
+    pub fn incident(&self, t: &[f64], window: f64) -> Option<(f64, f64)> {
+        let p0 = *self.p.iter().find(|x| x.is_finite())?;
+        let level = 2.0 * p0;
+        let k = self.p.iter().position(|&x| x >= level)?;
+        let ta = if k == 0 {
+            t[0]
+        } else {
+            let (pa, pb) = (self.p[k - 1], self.p[k]);
+            let f = if pb > pa && pa.is_finite() {
+                (level - pa) / (pb - pa)
+            } else {
+                1.0
+            };
+            t[k - 1] + f * (t[k] - t[k - 1])
+        };
+        let peak = self.p[k..]
+            .iter()
+            .zip(&t[k..])
+            .take_while(|(_, &tt)| tt <= ta + window)
+            .map(|(&x, _)| x)
+            .filter(|x| x.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max);
+        Some((ta, peak))
+    }
 }
 
 /// What a finished (or failed) run leaves for the caller.
@@ -154,12 +183,13 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
     let mass0 = sim.total_mass();
     let energy0 = sim.total_energy();
     let mut times = vec![0.0];
+    let gas: Vec<bool> = sim.materials.iter().map(|m| m.eos.is_gas()).collect();
     let mut traces: Vec<GaugeTrace> = gauge_pts
         .iter()
-        .map(|(n, x)| GaugeTrace {
+        .map(|(n, x, mask)| GaugeTrace {
             name: n.clone(),
             position: x.to_vec(),
-            p: vec![sample(&sim, x)],
+            p: vec![sample(&sim, x, mask.as_deref())],
         })
         .collect();
     let mut pvd: Vec<(f64, String)> = Vec::new();
@@ -174,7 +204,6 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
         .equilibrium
         .or_else(|| case.chamber.as_ref().map(|_| Default::default()));
     let mut monitor = settling.map(equilibrium::Monitor::new);
-    let gas: Vec<bool> = sim.materials.iter().map(|m| m.eos.is_gas()).collect();
     let mut gas_avg: Vec<(f64, f64)> = Vec::new();
     if let Some(m) = &mut monitor {
         let (pb, s) = gauge_mean(&traces);
@@ -214,8 +243,8 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
         particle_steps += sim.particles.n_real as u64;
         pair_count += sim.pairs;
         times.push(sim.t);
-        for (tr, (_, x)) in traces.iter_mut().zip(&gauge_pts) {
-            tr.p.push(sample(&sim, x));
+        for (tr, (_, x, mask)) in traces.iter_mut().zip(&gauge_pts) {
+            tr.p.push(sample(&sim, x, mask.as_deref()));
         }
         progress.update(sim.step, sim.t);
         let mut settled_now = false;
@@ -291,12 +320,8 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
         "mass_by_material": names.iter().zip(sim.mass_by_material()).filter(|(_, m)| *m > 0.0)
             .map(|(n, m)| (n.clone(), json!(m))).collect::<serde_json::Map<_, _>>(),
         "counters": sim.counters,
-        "gauges": traces.iter().map(|g| json!({
-            "name": g.name,
-            "position": g.position,
-            "peak_p": finite_or_null(g.peak()),
-            "arrival_t": g.arrival(&times),
-        })).collect::<Vec<_>>(),
+        "gauges": traces.iter().map(|g| gauge_json(g, &times, case.chamber.as_ref()))
+            .collect::<Vec<_>>(),
         "escaped_particles": escaped_particles(&sim, &case.domain),
         "wall_repulsion_work": sim.wall_work,
         "output_folder": opts.out.display().to_string(),
@@ -446,6 +471,37 @@ fn write_equilibrium_csv(
     })
 }
 
+/// One gauge in `summary.json`. Chamber gauges: the incident shock's arrival and peak
+/// ([`GaugeTrace::incident`] with the chamber's `peak_window`), beside the largest pressure
+/// of the whole record (`max_p`); other cases: the record's peak and the half-rise
+/// arrival ([`GaugeTrace::arrival`]).
+fn gauge_json(
+    g: &GaugeTrace,
+    times: &[f64],
+    chamber: Option<&crate::chamber::ChamberSpec>,
+) -> serde_json::Value {
+    match chamber {
+        Some(c) => {
+            let inc = g.incident(times, c.peak_window);
+            json!({
+                "name": g.name,
+                "position": g.position,
+                "peak_p": inc.map(|(_, p)| finite_or_null(p)),
+                "arrival_t": inc.map(|(t, _)| t),
+                "max_p": finite_or_null(g.peak()),
+                "definition": "arrival: first time the gauge pressure reaches twice its initial \
+                    value; peak: largest pressure within chamber.peak_window after it",
+            })
+        }
+        None => json!({
+            "name": g.name,
+            "position": g.position,
+            "peak_p": finite_or_null(g.peak()),
+            "arrival_t": g.arrival(times),
+        }),
+    }
+}
+
 /// Mean of the gauges' latest pressures and their relative spread (max - min)/mean.
 fn gauge_mean(traces: &[GaugeTrace]) -> (f64, f64) {
     let last: Vec<f64> = traces
@@ -562,11 +618,70 @@ fn finite_or_null(x: f64) -> serde_json::Value {
     }
 }
 
-fn sample<const D: usize>(sim: &Simulation<D>, x: &Vector<D>) -> f64 {
-    sim.interpolate_pressure(x).unwrap_or(f64::NAN)
+fn sample<const D: usize>(sim: &Simulation<D>, x: &Vector<D>, only: Option<&[bool]>) -> f64 {
+    sim.interpolate_pressure(x, only).unwrap_or(f64::NAN)
 }
 
 /// Default output folder for a case: `runs/NAME`.
 pub fn default_out(case: &str) -> PathBuf {
     Path::new("runs").join(case)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::GaugeTrace;
+
+    /// A synthetic record: ambient 1 bar, a triangular blast pulse arriving at 10 us
+    /// (linear rise to 50 bar at 12 us, decay to 2 bar at 40 us), then a larger late spike
+    /// (products passing the gauge) at 300 us.
+    fn record() -> (Vec<f64>, GaugeTrace) {
+        let t: Vec<f64> = (0..500).map(|k| k as f64 * 1e-6).collect();
+        let p = t
+            .iter()
+            .map(|&t| {
+                let us = t * 1e6;
+                let bar = if us < 10.0 {
+                    1.0
+                } else if us < 12.0 {
+                    1.0 + 24.5 * (us - 10.0)
+                } else if us < 40.0 {
+                    50.0 - 48.0 * (us - 12.0) / 28.0
+                } else if (299.0..=301.0).contains(&us) {
+                    400.0
+                } else {
+                    2.0
+                };
+                bar * 1e5
+            })
+            .collect();
+        let g = GaugeTrace {
+            name: "g".into(),
+            position: vec![0.0, 0.1],
+            p,
+        };
+        (t, g)
+    }
+
+    #[test]
+    fn incident_shock_ignores_the_late_spike() {
+        let (t, g) = record();
+        let (ta, peak) = g.incident(&t, 1e-4).unwrap();
+        // 2 bar is reached at 10 + 1/24.5 us on the linear rise
+        assert!((ta - (10.0 + 1.0 / 24.5) * 1e-6).abs() < 1e-12, "{ta}");
+        assert!((peak - 50e5).abs() < 1e-6, "{peak}");
+        // the whole-record peak is the spike; a window reaching it takes it
+        assert!((g.peak() - 400e5).abs() < 1e-6);
+        assert!((g.incident(&t, 3e-4).unwrap().1 - 400e5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_gauge_that_never_doubles_has_no_incident_shock() {
+        let t = vec![0.0, 1e-6, 2e-6];
+        let g = GaugeTrace {
+            name: "g".into(),
+            position: vec![0.0],
+            p: vec![1e5, 1.5e5, 1.9e5],
+        };
+        assert!(g.incident(&t, 1e-4).is_none());
+    }
 }

@@ -96,10 +96,22 @@ pub fn run_all(
     jobs: usize,
     threads: usize,
 ) -> anyhow::Result<Vec<Value>> {
+    let runs: Vec<(&CaseSource, Point)> = points.iter().map(|p| (src, p.clone())).collect();
+    run_many(&runs, out, jobs, threads)
+}
+
+/// [`run_all`] for runs of different cases: one pool, the runs taken in the given order.
+pub fn run_many(
+    runs: &[(&CaseSource, Point)],
+    out: &Path,
+    jobs: usize,
+    threads: usize,
+) -> anyhow::Result<Vec<Value>> {
     // check every point's case first: a typo must not cost the runs before it
-    for p in points {
+    for (src, p) in runs {
         src.parse(&p.overrides)?;
     }
+    let points: Vec<&Point> = runs.iter().map(|(_, p)| p).collect();
     std::fs::create_dir_all(out)?;
     let jobs = jobs.max(1);
     let next = std::sync::atomic::AtomicUsize::new(0);
@@ -116,7 +128,7 @@ pub fn run_all(
                     if k >= points.len() {
                         break;
                     }
-                    let p = &points[k];
+                    let (src, p) = (runs[k].0, points[k]);
                     let dir = out.join(folder_name(&p.label));
                     eprintln!(
                         "  [{}/{}] {} -> {}",
@@ -178,6 +190,27 @@ pub fn measures(s: &Value) -> Vec<(String, Option<f64>)> {
         m.push((format!("arrival {n}"), g["arrival_t"].as_f64()));
     }
     m
+}
+
+/// A few lines that say what each run did relative to the reference: every measure as a
+/// ratio (equilibrium pressure and peaks: below 1 = mitigated; arrivals: above 1 = delayed).
+pub fn ratio_summary(points: &[Point], summaries: &[Value], reference: &Value) -> Vec<String> {
+    let refm = measures(reference);
+    points
+        .iter()
+        .zip(summaries)
+        .map(|(p, s)| {
+            let parts: Vec<String> = measures(s)
+                .into_iter()
+                .zip(&refm)
+                .map(|((n, v), (_, r))| match (v, r) {
+                    (Some(v), Some(r)) if *r != 0.0 => format!("{n} x{:.2}", v / r),
+                    _ => format!("{n} -"),
+                })
+                .collect();
+            format!("{}: {}", p.label, parts.join(", "))
+        })
+        .collect()
 }
 
 /// The table of a study: one row per point with every measure, its ratio to the reference
@@ -315,5 +348,10 @@ mod tests {
         assert_eq!(t.rows[0][col("equilibrium_p / ref")], "0.5000");
         assert_eq!(t.rows[0][col("peak A / ref")], "0.5000");
         assert_eq!(t.rows[0][col("arrival A / ref")], "1.0000");
+        let lines = ratio_summary(&pts, &[s(1.0e6, 4.5e6)], &s(4.0e6, 6.0e6));
+        assert_eq!(
+            lines,
+            vec!["w=1: equilibrium_p x0.25, peak A x0.75, arrival A x1.00".to_string()]
+        );
     }
 }
