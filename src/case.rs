@@ -1407,13 +1407,10 @@ mod tests {
         assert_eq!(e.key, "gauges[0].materials", "{e}");
         assert!(e.to_string().contains("aire"), "{e}");
         // the generated gauges see the chamber gas only; a bad refinement is refused
+        let index =
+            |b: &Built<2>, name: &str| b.sim.materials.iter().position(|m| m.name == name).unwrap();
         let b = s.build::<2>(&s.parse(&[]).unwrap()).unwrap();
-        let air = b
-            .sim
-            .materials
-            .iter()
-            .position(|m| m.name == "air")
-            .unwrap();
+        let air = index(&b, "air");
         for (_, _, mask) in &b.gauges {
             let mask = mask.as_ref().unwrap();
             assert!(mask[air] && mask.iter().filter(|&&x| x).count() == 1);
@@ -1423,12 +1420,7 @@ mod tests {
         // refined charge: k x k particles per cell, the same TNT mass
         let c = s.parse(&["chamber.charge_refine=3".into()]).unwrap();
         let b = s.build::<2>(&c).unwrap();
-        let tnt = b
-            .sim
-            .materials
-            .iter()
-            .position(|m| m.name == "tnt")
-            .unwrap();
+        let tnt = index(&b, "tnt");
         let n_tnt = (0..b.sim.particles.n_real)
             .filter(|&i| b.sim.particles.mat[i] as usize == tnt)
             .count();

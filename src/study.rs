@@ -111,29 +111,27 @@ pub fn run_many(
     for (src, p) in runs {
         src.parse(&p.overrides)?;
     }
-    let points: Vec<&Point> = runs.iter().map(|(_, p)| p).collect();
     std::fs::create_dir_all(out)?;
     let jobs = jobs.max(1);
     let next = std::sync::atomic::AtomicUsize::new(0);
     let results: Vec<std::sync::Mutex<Option<anyhow::Result<Value>>>> =
-        points.iter().map(|_| std::sync::Mutex::new(None)).collect();
+        runs.iter().map(|_| std::sync::Mutex::new(None)).collect();
     std::thread::scope(|s| {
-        for _ in 0..jobs.min(points.len()) {
+        for _ in 0..jobs.min(runs.len()) {
             s.spawn(|| {
                 let pool = rayon::ThreadPoolBuilder::new()
                     .num_threads(threads.max(1))
                     .build();
                 loop {
                     let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                    if k >= points.len() {
+                    let Some((src, p)) = runs.get(k) else {
                         break;
-                    }
-                    let (src, p) = (runs[k].0, points[k]);
+                    };
                     let dir = out.join(folder_name(&p.label));
                     eprintln!(
                         "  [{}/{}] {} -> {}",
                         k + 1,
-                        points.len(),
+                        runs.len(),
                         p.label,
                         dir.display()
                     );
@@ -145,7 +143,7 @@ pub fn run_many(
                         eprintln!(
                             "  [{}/{}] {} {} in {:.0} s",
                             k + 1,
-                            points.len(),
+                            runs.len(),
                             p.label,
                             v["status"].as_str().unwrap_or("?"),
                             v["wall_s"].as_f64().unwrap_or(0.0)
