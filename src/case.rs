@@ -64,6 +64,9 @@ pub struct Case {
     pub scheme: SchemeParams,
     #[serde(default)]
     pub smoothing: SmoothingParams,
+    /// Particle splitting ([`crate::refine`]).
+    #[serde(default)]
+    pub refine: crate::refine::RefineParams,
     #[serde(default)]
     pub particles: ParticleSpec,
     /// Materials defined or overridden by the case (built-ins: `tnt`, `water`, `water_mg`,
@@ -599,6 +602,28 @@ impl CaseSource {
         let s = &c.scheme;
         if !(s.alpha >= 0.0 && s.beta >= 0.0 && s.eta > 0.0) {
             return Err(self.err("scheme", "expected alpha >= 0, beta >= 0, eta > 0"));
+        }
+        let rf = &c.refine;
+        if rf.split && !(rf.ratio == 0.0 || rf.ratio > 1.0) {
+            return Err(self.err(
+                "refine.ratio",
+                format!(
+                    "expected a split ratio > 1 (or 0 for 2^d + 1), got {}",
+                    rf.ratio
+                ),
+            ));
+        }
+        if rf.split && !(rf.max_growth >= 1.0) {
+            return Err(self.err(
+                "refine.max_growth",
+                format!("expected a growth bound >= 1, got {}", rf.max_growth),
+            ));
+        }
+        if rf.split && c.geometry != crate::sph::Geometry::Planar {
+            return Err(self.err(
+                "refine.split",
+                "particle splitting needs planar geometry (not quasi-1D)",
+            ));
         }
         let sm = &c.smoothing;
         if !(sm.shrink > 0.0 && sm.shrink <= 1.0 && sm.grow >= 1.0 && sm.tolerance >= 0.0) {
@@ -1186,6 +1211,7 @@ impl CaseSource {
             planes,
         );
         sim.set_geometry(case.geometry);
+        sim.refine = case.refine;
         // snapshot times after the end (e.g. after `--set time.end=`) are skipped
         let mut output_times: Vec<f64> = case
             .time
@@ -1338,6 +1364,22 @@ mod tests {
         assert!(s.parse(&["particles.n=-3".into()]).is_err());
         assert!(s.parse(&["regions.7.rho=1".into()]).is_err());
         assert!(s.parse(&["nonsense".into()]).is_err());
+    }
+
+    #[test]
+    fn bad_refine_keys_are_rejected_by_name() {
+        let s = CaseSource::resolve("chamber-air").unwrap();
+        let e = s
+            .parse(&["refine.split=true".into(), "refine.ratio=0.5".into()])
+            .unwrap_err();
+        assert_eq!(e.key, "refine.ratio", "{e}");
+        let e = s
+            .parse(&["refine.split=true".into(), "refine.max_growth=0.5".into()])
+            .unwrap_err();
+        assert_eq!(e.key, "refine.max_growth", "{e}");
+        let e = s.parse(&["refine.splitt=true".into()]).unwrap_err();
+        assert!(e.message.contains("splitt"), "{e}");
+        assert!(s.parse(&["refine.split=true".into()]).is_ok());
     }
 
     #[test]

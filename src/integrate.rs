@@ -15,6 +15,7 @@ use crate::eos::EquationOfState;
 use crate::material::Material;
 use crate::neighbors::{self, Grid, NeighbourList};
 use crate::particles::Particles;
+use crate::refine::{self, RefineParams};
 use crate::smoothing::{self, SmoothingMode, SmoothingParams};
 use crate::sph::{self, Rates, SchemeParams};
 use crate::vector::{norm2, Vector};
@@ -70,6 +71,8 @@ pub struct Counters {
     /// Hybrid density: particle updates given the same-material summation density
     /// (interior particles, and interface particles whose continuity density fell below it).
     pub rho_resummed: u64,
+    /// Particles split into `2^D` daughters ([`crate::refine`]).
+    pub splits: u64,
 }
 
 /// A simulation that went unphysical: where and when.
@@ -134,6 +137,10 @@ pub struct Simulation<const D: usize> {
     hybrid: Vec<(f64, bool)>,
     evaluated: bool,
     dt_first: f64,
+    /// Particle splitting ([`crate::refine`]); off by default.
+    pub refine: RefineParams,
+    /// Number of real particles at the first split check (bounds the growth).
+    n_initial: usize,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -179,7 +186,48 @@ impl<const D: usize> Simulation<D> {
             wall_work: 0.0,
             evaluated: false,
             dt_first: 0.0,
+            refine: RefineParams::default(),
+            n_initial: 0,
         }
+    }
+
+    /// Splits the real particles that have grown much bigger than their neighbours
+    /// ([`crate::refine`]) and re-evaluates the rates; needs the neighbour lists of the
+    /// current positions (as left by [`Simulation::advance`]).
+    fn refine_particles(&mut self) {
+        let p = &self.particles;
+        if self.n_initial == 0 {
+            self.n_initial = p.n_real;
+        }
+        let room = (self.refine.max_growth * self.n_initial as f64) as usize;
+        let per = (1usize << D) - 1;
+        if p.n_real + per > room {
+            return;
+        }
+        let allowed: Vec<bool> = self
+            .materials
+            .iter()
+            .map(|m| !self.refine.gases_only || m.eos.is_gas())
+            .collect();
+        let liquid: Vec<bool> = self.materials.iter().map(|m| !m.eos.is_gas()).collect();
+        let mut which =
+            refine::candidates(p, &self.neighbours, self.refine.ratio(D), &allowed, &liquid);
+        which.truncate((room - p.n_real) / per);
+        if which.is_empty() {
+            return;
+        }
+        let mut next_id = p.id[..p.n_fixed_end].iter().copied().max().unwrap_or(0) + 1;
+        let margin = 2.0 * self.wall_r0;
+        refine::split(
+            &mut self.particles,
+            &which,
+            &self.planes,
+            margin,
+            &mut next_id,
+        );
+        self.counters.splits += which.len() as u64;
+        self.h_old = self.particles.h[..self.particles.n_real].to_vec();
+        self.evaluate();
     }
 
     /// Pressure and sound speed of real and fixed particles from their EOS (an explosive
@@ -448,6 +496,7 @@ impl<const D: usize> Simulation<D> {
                             self.scheme.density,
                             &mut self.particles,
                             &self.neighbours,
+                            self.scheme.pair_kernel,
                         );
                     }
                     let hits =
@@ -476,14 +525,28 @@ impl<const D: usize> Simulation<D> {
                         }
                     })
                     .collect();
-                self.hybrid = sph::hybrid_targets(&self.particles, &self.neighbours, &cap);
+                self.hybrid = sph::hybrid_targets(
+                    &self.particles,
+                    &self.neighbours,
+                    &cap,
+                    self.scheme.pair_kernel,
+                );
                 let n = self.particles.n_real;
                 let changed = sph::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
                 self.counters.rho_resummed += changed as u64;
             } else if summation {
-                sph::sum_density(self.scheme.density, &mut self.particles, &self.neighbours);
+                sph::sum_density(
+                    self.scheme.density,
+                    &mut self.particles,
+                    &self.neighbours,
+                    self.scheme.pair_kernel,
+                );
             } else {
-                sph::shepard_density(&mut self.particles, &self.neighbours);
+                sph::shepard_density(
+                    &mut self.particles,
+                    &self.neighbours,
+                    self.scheme.pair_kernel,
+                );
             }
             self.update_eos();
             boundary::refresh_ghosts(&mut self.particles);
@@ -577,6 +640,15 @@ impl<const D: usize> Simulation<D> {
 
     /// Advances by one step of at most `dt_limit` seconds; returns the step taken.
     pub fn advance(&mut self, dt_limit: f64) -> Result<f64, Unphysical> {
+        let dt = self.step_once(dt_limit)?;
+        if self.refine.split && self.geometry == sph::Geometry::Planar {
+            self.refine_particles();
+        }
+        Ok(dt)
+    }
+
+    /// One leapfrog step (see [`Simulation::advance`]).
+    fn step_once(&mut self, dt_limit: f64) -> Result<f64, Unphysical> {
         if !self.evaluated {
             self.evaluate();
         }

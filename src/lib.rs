@@ -27,6 +27,7 @@ pub mod output;
 pub mod paper;
 pub mod particles;
 pub mod plot;
+pub mod refine;
 pub mod run;
 pub mod smoothing;
 pub mod sph;

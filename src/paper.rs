@@ -491,7 +491,9 @@ fn discussion(
          same-material density floor m W(0, h), with h set by the air around it, keeps it \
          at hundreds of kg/m^3 and GPa pressures (the volume-averaged gas pressure, which \
          counts them, is {:.1} bar; kinetic energy left: {:.1e} of the total). \
-         `chamber.charge_refine` splits the charge cells (see README) to study this.",
+         `chamber.charge_refine` (finer charge cells) and the heavy-particle options \
+         (`smoothing.volume_floor`, `scheme.pair_kernel = \"max_h\"`, `[refine] split`, \
+         which let the products expand and split; README) study this.",
         p_air / 1e5,
         100.0 * (p_air / 48.3e5 - 1.0),
         lo / 1e5,

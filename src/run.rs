@@ -136,7 +136,9 @@ impl Progress {
         }
     }
 
-    fn update(&mut self, step: u64, t: f64) {
+    /// Reports progress; `detail` (the step and what limits it) is called only when a line
+    /// is printed.
+    fn update(&mut self, step: u64, t: f64, detail: impl FnOnce() -> String) {
         let frac = (t / self.t_end).clamp(0.0, 1.0);
         if let Some(b) = &self.bar {
             if step.is_multiple_of(16) {
@@ -152,8 +154,9 @@ impl Progress {
                 f64::NAN
             };
             eprintln!(
-                "  step {step}  t = {t:.4e} s  ({:.1} %)  elapsed {el:.0} s  ETA {eta:.0} s",
-                100.0 * frac
+                "  step {step}  t = {t:.4e} s  ({:.1} %)  elapsed {el:.0} s  ETA {eta:.0} s  {}",
+                100.0 * frac,
+                detail()
             );
         }
     }
@@ -246,7 +249,15 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
         for (tr, (_, x, mask)) in traces.iter_mut().zip(&gauge_pts) {
             tr.p.push(sample(&sim, x, mask.as_deref()));
         }
-        progress.update(sim.step, sim.t);
+        progress.update(sim.step, sim.t, || {
+            let (who, why) = sim.dt_limiter;
+            format!(
+                "dt = {:.2e} s ({why}, particle {}), {} particles",
+                sim.dt,
+                sim.particles.id.get(who).copied().unwrap_or(0),
+                sim.particles.n_real
+            )
+        });
         let mut settled_now = false;
         if let Some(m) = &mut monitor {
             let (pb, s) = gauge_mean(&traces);

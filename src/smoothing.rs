@@ -47,6 +47,14 @@ pub struct SmoothingParams {
     pub h_min: f64,
     /// Ceiling on `h`, m (0 = none).
     pub h_max: f64,
+    /// With [`SmoothingMode::Adaptive`]: `h_i` is never below eq. (20) of its own volume,
+    /// `c_d (N0 m_i/rho_i)^(1/d)` (within the per-step bounds). With the paper's masses
+    /// (rho x cell area) a products particle is 1000 times heavier than the air around it:
+    /// by the neighbour count alone its kernel stays the size of the air's, far smaller
+    /// than its own volume once it expands, and its summation density (self term
+    /// `m W(0, h)`) cannot fall below hundreds of kg/m^3. Use with
+    /// [`crate::sph::PairKernel::MaxH`].
+    pub volume_floor: bool,
 }
 
 impl Default for SmoothingParams {
@@ -60,6 +68,7 @@ impl Default for SmoothingParams {
             grow: 1.2,
             h_min: 0.0,
             h_max: 0.0,
+            volume_floor: false,
         }
     }
 }
@@ -165,6 +174,12 @@ pub fn correct<const D: usize>(
                 }
                 h = hn;
             }
+            if prm.volume_floor {
+                let h_vol = crate::kernel::initial_h(D, n0 as usize, p.m[i], p.rho[i]);
+                if h_vol > h {
+                    (h, hit) = prm.clamp(h_vol, h_old[i]);
+                }
+            }
             (h, hit)
         })
         .collect();
@@ -174,4 +189,61 @@ pub fn correct<const D: usize>(
         hits += hit as usize;
     }
     hits
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::particles::Seed;
+
+    /// A particle 25 times heavier than its lattice neighbours at their density has the
+    /// volume of 25 of them: by the count alone its `h` is the lattice's, with the volume
+    /// floor it is eq. (20) of its own volume, `c_d (N0 m / rho)^(1/2)` = 5 x the lattice's.
+    #[test]
+    fn volume_floor_gives_a_heavy_particle_the_smoothing_length_of_its_volume() {
+        let dx = 0.01;
+        let mut seeds = Vec::new();
+        for i in 0..30 {
+            for j in 0..30 {
+                seeds.push(Seed::<2> {
+                    x: [i as f64 * dx, j as f64 * dx],
+                    v: [0.0; 2],
+                    m: 1.0 * dx * dx,
+                    rho: 1.0,
+                    e: 1.0,
+                    h: 1.3 * dx,
+                    mat: 0,
+                    t_burn: f64::INFINITY,
+                });
+            }
+        }
+        let centre = 15 * 30 + 15;
+        seeds[centre].m *= 25.0;
+        let base = Particles::from_seeds(&seeds, &[]);
+        let grid = Grid::build(&base.x, 0.02);
+        let h_old = base.h.clone();
+        let mut prm = SmoothingParams {
+            grow: 100.0,
+            max_iterations: 20,
+            ..Default::default()
+        };
+        let mut p = base.clone();
+        correct(&mut p, &grid, &h_old, &prm);
+        let h_lattice = crate::kernel::initial_h(2, prm.target(2), dx * dx, 1.0);
+        assert!(
+            p.h[centre] < 1.5 * h_lattice,
+            "{} vs {h_lattice}",
+            p.h[centre]
+        );
+        prm.volume_floor = true;
+        let mut q = base.clone();
+        correct(&mut q, &grid, &h_old, &prm);
+        assert!(
+            (q.h[centre] - 5.0 * h_lattice).abs() < 1e-12 * h_lattice,
+            "{}",
+            q.h[centre]
+        );
+        // the lattice particles are unchanged by the floor (their count-based h is larger)
+        assert!((q.h[centre + 100] - p.h[centre + 100]).abs() < 1e-15);
+    }
 }

@@ -185,6 +185,54 @@ pub struct SchemeParams {
     pub reinit_every: u64,
     /// Model of unreacted explosive ahead of the detonation front.
     pub unburnt: UnburntModel,
+    /// How the kernel of a pair is symmetrised.
+    pub pair_kernel: PairKernel,
+    /// `alpha_u` of the artificial thermal conductivity between particles of the same
+    /// material (Price 2008, J. Comput. Phys. 227, eq. 28; 0 = none, the paper's scheme):
+    /// `De_i/Dt += sum_j m_j alpha_u v_sig (e_i - e_j)/rho_ij  (x_ij/r) . grad_i W_ij` with
+    /// `v_sig = sqrt(|p_i - p_j|/rho_ij)`, `rho_ij` the mean density. It conserves the total
+    /// energy pair by pair and lets a shock-heated gas particle share its excess internal
+    /// energy with its neighbours until their pressures agree: with a summation density a
+    /// hot particle cannot take the larger volume its entropy calls for, and stays a
+    /// pressure spike (a "pressure blip" at a contact).
+    pub conductivity: f64,
+}
+
+/// Symmetrisation of the kernel of a pair `i, j` (both are symmetric in `i` and `j`, so
+/// that momentum and energy stay conserved pair by pair).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum PairKernel {
+    /// `W_ij = (W(r, h_i) + W(r, h_j))/2` (Hernquist & Katz 1989; default).
+    #[default]
+    Mean,
+    /// `W_ij = W(r, max(h_i, h_j))`. Needed where a few particles are much bigger than
+    /// their neighbours (the paper's heavy products particles among air, with
+    /// [`crate::smoothing::SmoothingParams::volume_floor`]): with the mean kernel a light
+    /// particle near the centre of a big one sees `V_big W(r, h_small)/2`, a volume
+    /// weight `V_big/V_small` times too large; with the larger `h` every pair weight
+    /// `V_j W_ij` stays below `V_j W(0, h_j)`, a bounded fraction of one.
+    MaxH,
+}
+
+/// The pair kernel `W_ij` (m^-D) of [`PairKernel`].
+#[inline(always)]
+pub fn pair_w<const D: usize>(r: f64, hi: f64, hj: f64, mode: PairKernel) -> f64 {
+    match mode {
+        PairKernel::Mean => 0.5 * (kernel::w::<D>(r, hi) + kernel::w::<D>(r, hj)),
+        PairKernel::MaxH => kernel::w::<D>(r, hi.max(hj)),
+    }
+}
+
+/// The pair kernel's `(1/r) dW_ij/dr` (so that `grad_i W_ij = x_ij g`), `ihi = 1/h_i`.
+#[inline(always)]
+pub fn pair_grad<const D: usize>(r: f64, ihi: f64, hi: f64, hj: f64, mode: PairKernel) -> f64 {
+    match mode {
+        PairKernel::Mean => {
+            0.5 * (kernel::grad_factor_ih::<D>(r, ihi) + kernel::grad_factor_ih::<D>(r, 1.0 / hj))
+        }
+        PairKernel::MaxH => kernel::grad_factor_ih::<D>(r, 1.0 / hi.max(hj)),
+    }
 }
 
 /// How unreacted explosive behaves before the front reaches it (see [`crate::detonation`]).
@@ -216,6 +264,8 @@ impl Default for SchemeParams {
             energy: EnergyForm::Paper,
             reinit_every: 0,
             unburnt: UnburntModel::Ramp,
+            pair_kernel: PairKernel::Mean,
+            conductivity: 0.0,
         }
     }
 }
@@ -363,8 +413,7 @@ fn rates_of<const D: usize>(
         let h_ij = 0.5 * (hi + hj);
         let r = r2.sqrt();
         // symmetrised kernel gradient: grad_i W_ij = dx * g (see crate::neighbors)
-        let g =
-            0.5 * (kernel::grad_factor_ih::<D>(r, ihi) + kernel::grad_factor_ih::<D>(r, 1.0 / hj));
+        let g = pair_grad::<D>(r, ihi, hi, hj, prm.pair_kernel);
         let vj = &p.v[j];
         let mut vij = [0.0; D];
         for k in 0..D {
@@ -404,6 +453,12 @@ fn rates_of<const D: usize>(
             EnergyForm::Paper => 0.5 * f * vr,
             EnergyForm::OwnPressure => mj * (own + 0.5 * pi_ij) * vgw,
         };
+        if prm.conductivity > 0.0 && p.mat[j] == mati {
+            // Price (2008) eq. (28); r g = (x_ij/r) . grad_i W_ij
+            let rho_m = 0.5 * (p.rho[i] + p.rho[j]);
+            let vsig = ((p.p[i] - p.p[j]).abs() / rho_m).sqrt();
+            de += prm.conductivity * mj * vsig * (p.e[i] - p.e[j]) / rho_m * r * g;
+        }
         sum_mass += mj * vgw;
         sum_num += vgw;
         sum_mixed += if p.mat[j] == mati {
@@ -450,14 +505,18 @@ fn rates_of<const D: usize>(
 /// Summation density over neighbours of the same material, eq. (9) with `f = rho`,
 /// self term included: `rho_i = sum_j m_j (W(r_ij, h_i) + W(r_ij, h_j))/2`. Writes real
 /// particles only.
-pub fn summation_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList) {
+pub fn summation_density<const D: usize>(
+    p: &mut Particles<D>,
+    nl: &NeighbourList,
+    mode: PairKernel,
+) {
     let n = p.n_real;
     let pr: &Particles<D> = p;
     let rho: Vec<f64> = (0..n)
         .into_par_iter()
         .with_min_len(128)
         .map(|i| {
-            let (num, _) = same_material_sums(pr, nl, i);
+            let (num, _) = same_material_sums(pr, nl, i, mode);
             num
         })
         .collect();
@@ -465,12 +524,13 @@ pub fn summation_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourLis
 }
 
 /// `(sum_j m_j W_ij, sum_j (m_j/rho_j) W_ij)` over particle `i` itself and its neighbours
-/// of the same material, with the symmetrised kernel.
+/// of the same material, with the pair kernel of `mode`.
 #[inline]
 fn same_material_sums<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     i: usize,
+    mode: PairKernel,
 ) -> (f64, f64) {
     let (xi, hi, mi) = (p.x[i], p.h[i], p.mat[i]);
     let w0 = kernel::w::<D>(0.0, hi);
@@ -480,7 +540,7 @@ fn same_material_sums<const D: usize>(
         let j = j as usize;
         if p.mat[j] == mi {
             let r = crate::vector::norm2(&crate::vector::sub(&xi, &p.x[j])).sqrt();
-            let w = 0.5 * (kernel::w::<D>(r, hi) + kernel::w::<D>(r, p.h[j]));
+            let w = pair_w::<D>(r, hi, p.h[j], mode);
             num += p.m[j] * w;
             den += p.m[j] / p.rho[j] * w;
         }
@@ -491,7 +551,7 @@ fn same_material_sums<const D: usize>(
 /// Number density, `rho_i = m_i sum_j W_ij` over particle `i` itself and all its
 /// neighbours (every material, ghosts included) with the symmetrised kernel (see
 /// [`DensityMode::Number`]). Writes real particles only.
-pub fn number_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList) {
+pub fn number_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList, mode: PairKernel) {
     let n = p.n_real;
     let pr: &Particles<D> = p;
     let rho: Vec<f64> = (0..n)
@@ -503,7 +563,7 @@ pub fn number_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList) 
             for &j in nl.of(i) {
                 let j = j as usize;
                 let r = crate::vector::norm2(&crate::vector::sub(&xi, &pr.x[j])).sqrt();
-                sum += 0.5 * (kernel::w::<D>(r, hi) + kernel::w::<D>(r, pr.h[j]));
+                sum += pair_w::<D>(r, hi, pr.h[j], mode);
             }
             pr.m[i] * sum
         })
@@ -513,10 +573,15 @@ pub fn number_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList) 
 
 /// The kernel-sum density of a [`DensityMode::is_summation`] mode (no-op for the others:
 /// the hybrid density goes through [`hybrid_targets`] and [`apply_hybrid`]).
-pub fn sum_density<const D: usize>(mode: DensityMode, p: &mut Particles<D>, nl: &NeighbourList) {
+pub fn sum_density<const D: usize>(
+    mode: DensityMode,
+    p: &mut Particles<D>,
+    nl: &NeighbourList,
+    pair: PairKernel,
+) {
     match mode {
-        DensityMode::Summation => summation_density(p, nl),
-        DensityMode::Number => number_density(p, nl),
+        DensityMode::Summation => summation_density(p, nl, pair),
+        DensityMode::Number => number_density(p, nl, pair),
         DensityMode::Continuity | DensityMode::Hybrid => {}
     }
 }
@@ -529,6 +594,7 @@ pub fn hybrid_targets<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     liquid_cap: &[f64],
+    mode: PairKernel,
 ) -> Vec<(f64, bool)> {
     (0..p.n_real)
         .into_par_iter()
@@ -537,9 +603,9 @@ pub fn hybrid_targets<const D: usize>(
             let mi = p.mat[i];
             let cap = liquid_cap.get(mi as usize).copied().unwrap_or(f64::NAN);
             if cap.is_finite() {
-                return (same_material_sums(p, nl, i).0.min(cap), false);
+                return (same_material_sums(p, nl, i, mode).0.min(cap), false);
             }
-            let sum = same_material_sums(p, nl, i).0;
+            let sum = same_material_sums(p, nl, i, mode).0;
             (sum, nl.of(i).iter().all(|&j| p.mat[j as usize] == mi))
         })
         .collect()
@@ -560,14 +626,14 @@ pub fn apply_hybrid(rho: &mut [f64], targets: &[(f64, bool)]) -> usize {
 
 /// Shepard-filtered density over neighbours of the same material (see
 /// [`SchemeParams::reinit_every`]). Writes real particles only.
-pub fn shepard_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList) {
+pub fn shepard_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList, mode: PairKernel) {
     let n = p.n_real;
     let pr: &Particles<D> = p;
     let rho: Vec<f64> = (0..n)
         .into_par_iter()
         .with_min_len(128)
         .map(|i| {
-            let (num, den) = same_material_sums(pr, nl, i);
+            let (num, den) = same_material_sums(pr, nl, i, mode);
             if den > 0.0 {
                 num / den
             } else {
@@ -627,7 +693,7 @@ mod tests {
             .iter()
             .all(|a| a.abs() < 1e-9 * 7.0 / (rho0 * dx)));
         assert_eq!(out[centre].drho, 0.0);
-        summation_density(&mut p, &nl);
+        summation_density(&mut p, &nl, PairKernel::Mean);
         assert!(
             (p.rho[centre] - rho0).abs() < 0.01 * rho0,
             "{}",
@@ -714,7 +780,9 @@ mod tests {
     }
 
     /// Pairwise antisymmetry: total momentum rate sum_i m_i a_i vanishes for random states
-    /// (Newton's third law of the discrete equations), in 3D.
+    /// of two materials (Newton's third law of the discrete equations), in 3D, and so does
+    /// the total energy rate, also with the larger-h pair kernel and the thermal
+    /// conductivity.
     #[test]
     fn momentum_rate_sums_to_zero() {
         let mut seeds = Vec::new();
@@ -731,9 +799,9 @@ mod tests {
                 v: [rnd() - 0.5, rnd() - 0.5, rnd() - 0.5],
                 m: 0.5 + rnd(),
                 rho: 1.0 + rnd(),
-                e: 1.0,
+                e: 1.0 + rnd(),
                 h: 0.1 + 0.1 * rnd(),
-                mat: 0,
+                mat: (rnd() < 0.3) as u16,
                 t_burn: f64::INFINITY,
             });
         }
@@ -742,19 +810,30 @@ mod tests {
             p.p[i] = 1.0 + rnd();
             p.c[i] = 1.0 + rnd();
         }
+        let mean = PairKernel::Mean;
         let hmax = p.h.iter().cloned().fold(0.0, f64::max);
         let grid = Grid::build(&p.x, 2.0 * hmax);
         let mut nl = NeighbourList::default();
         nl.rebuild(&grid, &p.x, &p.h, p.n_real);
-        for (momentum, energy) in [
-            (MomentumForm::Paper, EnergyForm::Paper),
-            (MomentumForm::Paper, EnergyForm::OwnPressure),
-            (MomentumForm::Symmetric, EnergyForm::Paper),
-            (MomentumForm::Symmetric, EnergyForm::OwnPressure),
+        for (momentum, energy, pair_kernel, conductivity) in [
+            (MomentumForm::Paper, EnergyForm::Paper, mean, 0.0),
+            (MomentumForm::Paper, EnergyForm::OwnPressure, mean, 0.0),
+            (MomentumForm::Symmetric, EnergyForm::Paper, mean, 0.0),
+            (MomentumForm::Symmetric, EnergyForm::OwnPressure, mean, 0.0),
+            // the chamber scheme: mixed forms, larger-h kernel, thermal conductivity
+            (
+                MomentumForm::Mixed,
+                EnergyForm::OwnPressure,
+                PairKernel::MaxH,
+                1.0,
+            ),
+            (MomentumForm::Paper, EnergyForm::Paper, mean, 1.0),
         ] {
             let prm = SchemeParams {
                 momentum,
                 energy,
+                pair_kernel,
+                conductivity,
                 ..Default::default()
             };
             let mut out = Vec::new();
@@ -771,6 +850,39 @@ mod tests {
             }
             assert!(tot.iter().all(|t| t.abs() < 1e-12 * scale), "{tot:?}");
             assert!(power.abs() < 1e-12 * scale, "energy rate {power}");
+        }
+    }
+
+    /// A particle of 16 lattice volumes (h four times the lattice's) beside a lattice
+    /// particle: with the larger-h pair kernel its volume weight `V_j W_ij` is at most
+    /// `V_j W(0, h_j)` (analytic: 16 x 0.4547 / (4 x 1.3)^2 = 0.27), with the mean kernel
+    /// it exceeds one (the light particle would count the big one as more than its whole
+    /// neighbourhood).
+    #[test]
+    fn larger_h_pair_kernel_bounds_the_volume_weight_of_a_big_neighbour() {
+        let dx = 0.01;
+        let (h_small, h_big, v_big) = (1.3 * dx, 4.0 * 1.3 * dx, 16.0 * dx * dx);
+        let bound = v_big * kernel::w::<2>(0.0, h_big);
+        assert!((bound - 16.0 * 10.0 / (7.0 * std::f64::consts::PI) / 27.04).abs() < 1e-12);
+        let mut worst_max: f64 = 0.0;
+        let mut worst_mean: f64 = 0.0;
+        for k in 0..=40 {
+            let r = k as f64 * 0.1 * dx;
+            worst_max = worst_max.max(v_big * pair_w::<2>(r, h_small, h_big, PairKernel::MaxH));
+            worst_mean = worst_mean.max(v_big * pair_w::<2>(r, h_small, h_big, PairKernel::Mean));
+        }
+        assert!(
+            worst_max <= bound * (1.0 + 1e-12) && bound < 0.3,
+            "{worst_max}"
+        );
+        assert!(worst_mean > 1.0, "{worst_mean}");
+        // the gradient is that of the one kernel, symmetric in i and j
+        for k in 1..40 {
+            let r = k as f64 * 0.1 * dx;
+            let g = pair_grad::<2>(r, 1.0 / h_small, h_small, h_big, PairKernel::MaxH);
+            let g2 = pair_grad::<2>(r, 1.0 / h_big, h_big, h_small, PairKernel::MaxH);
+            let fd = (kernel::w::<2>(r + 1e-7, h_big) - kernel::w::<2>(r - 1e-7, h_big)) / 2e-7 / r;
+            assert!((g - g2).abs() <= 1e-12 * g.abs() && (g - fd).abs() < 1e-5 * g.abs().max(1.0));
         }
     }
 }

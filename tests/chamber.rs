@@ -130,3 +130,43 @@ fn water_mitigates_the_blast_in_the_chamber() {
         }
     }
 }
+
+/// The heavy-particle options (`crate::refine` with the volume floor on h, the larger-h
+/// pair kernel and the thermal conductivity) on a 20 x 20 chamber for 0.4 ms: the single
+/// products particle splits as it expands, and every split conserves mass and energy
+/// (the run's drift stays at the level of the time integration), with the particle count
+/// grown by exactly 3 per split.
+#[test]
+fn products_particles_split_conserving_mass_and_energy() {
+    let out = std::env::temp_dir().join(format!("blastsph-split-test-{}", std::process::id()));
+    let src = CaseSource::resolve("chamber-air").unwrap();
+    let overrides: Vec<String> = [
+        "chamber.cells=20",
+        "time.end=4e-4",
+        "smoothing.volume_floor=true",
+        "scheme.pair_kernel=max_h",
+        "scheme.conductivity=1",
+        "refine.split=true",
+        "refine.max_growth=2",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let points = [Point {
+        label: "split".into(),
+        overrides,
+    }];
+    let s = study::run_all(&src, &points, &out, 1, 1).unwrap().remove(0);
+    let _ = std::fs::remove_dir_all(&out);
+    assert_eq!(s["status"], "completed", "{}", s["error"]);
+    let splits = s["counters"]["splits"].as_u64().unwrap();
+    assert!(splits >= 1, "no split");
+    assert_eq!(s["particles"].as_u64().unwrap(), 400 + 3 * splits);
+    assert!(s["mass_drift"].as_f64().unwrap().abs() < 1e-12);
+    let tnt = 1630.0 * 0.025 * 0.025;
+    let m = s["mass_by_material"]["tnt"].as_f64().unwrap();
+    assert!((m - tnt).abs() < 1e-12 * tnt, "{m}");
+    let drift = s["energy_drift"].as_f64().unwrap();
+    assert!(drift.abs() < 1e-3, "energy drift {drift}");
+    assert_eq!(s["escaped_particles"], 0);
+}

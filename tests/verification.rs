@@ -211,7 +211,7 @@ fn summation_density_is_the_state_density() {
         sim.advance(f64::INFINITY).unwrap();
     }
     let mut q = sim.particles.clone();
-    blastsph::sph::summation_density(&mut q, &sim.neighbours);
+    blastsph::sph::summation_density(&mut q, &sim.neighbours, sim.scheme.pair_kernel);
     let n = q.n_real;
     assert_eq!(q.rho[..n], sim.particles.rho[..n]);
 }
