@@ -885,4 +885,46 @@ mod tests {
             assert!((g - g2).abs() <= 1e-12 * g.abs() && (g - fd).abs() < 1e-5 * g.abs().max(1.0));
         }
     }
+
+    /// Thermal conductivity between two particles at rest of one material: the hotter one
+    /// loses exactly what the colder one gains, at the rate of Price (2008) eq. (28)
+    /// computed by hand; none between two materials, none when switched off.
+    #[test]
+    fn conductivity_moves_heat_from_hot_to_cold_and_conserves_it() {
+        let seed = |x: f64, e: f64, mat: u16| Seed::<2> {
+            x: [x, 0.0],
+            v: [0.0; 2],
+            m: 2.0e-4,
+            rho: 2.0,
+            e,
+            h: 0.01,
+            mat,
+            t_burn: f64::INFINITY,
+        };
+        for (mat_b, alpha) in [(0u16, 1.0), (1, 1.0), (0, 0.0)] {
+            let mut p =
+                Particles::from_seeds(&[seed(0.0, 3.0e5, 0), seed(0.012, 1.0e5, mat_b)], &[]);
+            p.p = vec![0.4 * 2.0 * 3.0e5, 0.4 * 2.0 * 1.0e5];
+            p.c = vec![300.0, 200.0];
+            let grid = Grid::build(&p.x, 0.02);
+            let mut nl = NeighbourList::default();
+            nl.rebuild(&grid, &p.x, &p.h, p.n_real);
+            let prm = SchemeParams {
+                conductivity: alpha,
+                energy: EnergyForm::OwnPressure,
+                ..Default::default()
+            };
+            let mut out = Vec::new();
+            compute_rates(&p, &nl, &prm, None, &mut Vec::new(), &mut out);
+            if mat_b == 0 && alpha > 0.0 {
+                let r = 0.012;
+                let vsig = ((p.p[0] - p.p[1]) / 2.0).sqrt();
+                let expect = 2.0e-4 * vsig * 2.0e5 / 2.0 * r * kernel::grad_factor::<2>(r, 0.01);
+                assert!(out[0].de < 0.0 && (out[0].de - expect).abs() < 1e-12 * expect.abs());
+                assert!((out[0].de + out[1].de).abs() < 1e-12 * out[0].de.abs());
+            } else {
+                assert_eq!((out[0].de, out[1].de), (0.0, 0.0));
+            }
+        }
+    }
 }
