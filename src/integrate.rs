@@ -204,14 +204,8 @@ impl<const D: usize> Simulation<D> {
         if p.n_real + per > room {
             return;
         }
-        let allowed: Vec<bool> = self
-            .materials
-            .iter()
-            .map(|m| !self.refine.gases_only || m.eos.is_gas())
-            .collect();
-        let liquid: Vec<bool> = self.materials.iter().map(|m| !m.eos.is_gas()).collect();
-        let mut which =
-            refine::candidates(p, &self.neighbours, self.refine.ratio(D), &allowed, &liquid);
+        let gas: Vec<bool> = self.materials.iter().map(|m| m.eos.is_gas()).collect();
+        let mut which = refine::candidates(p, &self.neighbours, self.refine.ratio(D), &gas);
         which.truncate((room - p.n_real) / per);
         if which.is_empty() {
             return;

@@ -13,7 +13,7 @@
 //! energy. Mass, momentum, kinetic and internal energy are therefore conserved exactly
 //! (the daughters' centre of mass is the parent's position unless a plane is nearer than
 //! half the cube side, in which case the pattern is shifted inside). Particles next to a
-//! liquid do not split (see [`candidates`]). Used with
+//! liquid or solid do not split (see [`candidates`]). Used with
 //! [`crate::smoothing::SmoothingParams::volume_floor`] and [`crate::sph::PairKernel::MaxH`],
 //! which let a heavy particle's volume grow in the first place.
 
@@ -35,8 +35,6 @@ pub struct RefineParams {
     /// Splitting stops when the number of real particles would exceed this multiple of
     /// the initial number (a bound on the cost).
     pub max_growth: f64,
-    /// Only gases split (liquids and solids keep the paper's particles).
-    pub gases_only: bool,
 }
 
 impl Default for RefineParams {
@@ -45,7 +43,6 @@ impl Default for RefineParams {
             split: false,
             ratio: 0.0,
             max_growth: 4.0,
-            gases_only: true,
         }
     }
 }
@@ -62,31 +59,21 @@ impl RefineParams {
 }
 
 /// Real particles to split: volume above `ratio` times the mean volume of the neighbours in
-/// `nl` (ghosts included), for the materials allowed by `allowed[mat]`, and none of whose
-/// neighbours is of a material with `blocking[mat]` (a liquid: daughters smaller than the
-/// particles of a water shield slip through the gaps between them; measured at 50 x 50,
-/// products reached the gauge 4 cm beyond a 1.4 shield at 2.5 kbar).
+/// `nl` (ghosts included), of a material marked in `gas[mat]`, with every neighbour of such
+/// a material too. Liquids and solids keep the paper's particles, and so do the gas
+/// particles beside them: a precaution (not measured) against daughters smaller than the
+/// particles of a water shield slipping through the gaps between them.
 pub fn candidates<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     ratio: f64,
-    allowed: &[bool],
-    blocking: &[bool],
+    gas: &[bool],
 ) -> Vec<usize> {
+    let is_gas = |i: usize| gas.get(p.mat[i] as usize).copied().unwrap_or(false);
     (0..p.n_real)
         .filter(|&i| {
-            if !allowed.get(p.mat[i] as usize).copied().unwrap_or(false) {
-                return false;
-            }
             let nb = nl.of(i);
-            if nb.is_empty()
-                || nb.iter().any(|&j| {
-                    blocking
-                        .get(p.mat[j as usize] as usize)
-                        .copied()
-                        .unwrap_or(false)
-                })
-            {
+            if !is_gas(i) || nb.is_empty() || !nb.iter().all(|&j| is_gas(j as usize)) {
                 return false;
             }
             let mean: f64 = nb
@@ -114,7 +101,6 @@ pub fn split<const D: usize>(
     if which.is_empty() {
         return 0;
     }
-    p.clear_ghosts();
     let n_daughters = 1usize << D;
     let mut added: Vec<Seed<D>> = Vec::with_capacity(which.len() * (n_daughters - 1));
     for &i in which {
@@ -164,26 +150,22 @@ pub fn split<const D: usize>(
             }
         }
     }
-    // insert after the real block, before the fixed particles
-    let fixed: Vec<(Seed<D>, u32)> = (p.n_real..p.n_fixed_end)
+    // insert after the real block, before the fixed particles (their id, p and c kept)
+    let fixed: Vec<(Seed<D>, u32, f64, f64)> = (p.n_real..p.n_fixed_end)
         .map(|j| {
-            (
-                Seed {
-                    x: p.x[j],
-                    v: p.v[j],
-                    m: p.m[j],
-                    rho: p.rho[j],
-                    e: p.e[j],
-                    h: p.h[j],
-                    mat: p.mat[j],
-                    t_burn: p.t_burn[j],
-                },
-                p.id[j],
-            )
+            let s = Seed {
+                x: p.x[j],
+                v: p.v[j],
+                m: p.m[j],
+                rho: p.rho[j],
+                e: p.e[j],
+                h: p.h[j],
+                mat: p.mat[j],
+                t_burn: p.t_burn[j],
+            };
+            (s, p.id[j], p.p[j], p.c[j])
         })
         .collect();
-    let (fp, fc): (Vec<f64>, Vec<f64>) =
-        (p.n_real..p.n_fixed_end).map(|j| (p.p[j], p.c[j])).unzip();
     p.n_fixed_end = p.n_real;
     p.clear_ghosts();
     for s in &added {
@@ -192,11 +174,11 @@ pub fn split<const D: usize>(
         *next_id += 1;
     }
     p.n_real += added.len();
-    for (k, (s, id)) in fixed.iter().enumerate() {
+    for (s, id, pf, cf) in &fixed {
         p.push(s, u32::MAX);
         *p.id.last_mut().expect("just pushed") = *id;
-        *p.p.last_mut().expect("just pushed") = fp[k];
-        *p.c.last_mut().expect("just pushed") = fc[k];
+        *p.p.last_mut().expect("just pushed") = *pf;
+        *p.c.last_mut().expect("just pushed") = *cf;
     }
     p.n_fixed_end = p.n_real + fixed.len();
     added.len()
@@ -304,15 +286,12 @@ mod tests {
         let grid = Grid::build(&p.x, 0.04);
         let mut nl = NeighbourList::default();
         nl.rebuild(&grid, &p.x, &p.h, p.n_real);
-        assert_eq!(candidates(&p, &nl, 5.0, &[true], &[false]), vec![55]);
-        assert!(candidates(&p, &nl, 5.0, &[false], &[false]).is_empty());
-        // a neighbour of a blocking material (a liquid) prevents the split
+        assert_eq!(candidates(&p, &nl, 5.0, &[true]), vec![55]);
+        assert!(candidates(&p, &nl, 5.0, &[false]).is_empty());
+        // a neighbour of a material that is not a gas (a liquid) prevents the split
         let mut q = p.clone();
         q.mat[56] = 1;
-        assert!(candidates(&q, &nl, 5.0, &[true, true], &[false, true]).is_empty());
-        assert_eq!(
-            candidates(&q, &nl, 5.0, &[true, true], &[false, false]),
-            vec![55]
-        );
+        assert!(candidates(&q, &nl, 5.0, &[true, false]).is_empty());
+        assert_eq!(candidates(&q, &nl, 5.0, &[true, true]), vec![55]);
     }
 }
