@@ -625,6 +625,36 @@ impl CaseSource {
                 "particle splitting needs planar geometry (not quasi-1D)",
             ));
         }
+        {
+            use crate::sph::{ContinuityForm, DensityMode, EnergyForm, MomentumForm};
+            let sc = &c.scheme;
+            if sc.density == DensityMode::GasNumber {
+                for (key, ok, want) in [
+                    (
+                        "scheme.momentum",
+                        sc.momentum == MomentumForm::Mixed,
+                        "mixed",
+                    ),
+                    (
+                        "scheme.continuity",
+                        sc.continuity == ContinuityForm::Mixed,
+                        "mixed",
+                    ),
+                    (
+                        "scheme.energy",
+                        sc.energy == EnergyForm::OwnPressure,
+                        "own_pressure",
+                    ),
+                ] {
+                    if !ok {
+                        return Err(self.err(
+                            key,
+                            format!("density = \"gas_number\" needs {key} = \"{want}\" (its thermodynamic partner)"),
+                        ));
+                    }
+                }
+            }
+        }
         let sm = &c.smoothing;
         if !(sm.shrink > 0.0 && sm.shrink <= 1.0 && sm.grow >= 1.0 && sm.tolerance >= 0.0) {
             return Err(self.err(
@@ -1383,6 +1413,26 @@ mod tests {
     }
 
     #[test]
+    fn gas_number_density_needs_its_partner_forms() {
+        let s = CaseSource::resolve("chamber-air").unwrap();
+        assert!(s.parse(&["scheme.density=gas_number".into()]).is_ok());
+        let e = s
+            .parse(&[
+                "scheme.density=gas_number".into(),
+                "scheme.momentum=paper".into(),
+            ])
+            .unwrap_err();
+        assert_eq!(e.key, "scheme.momentum", "{e}");
+        let e = s
+            .parse(&[
+                "scheme.density=gas_number".into(),
+                "scheme.energy=paper".into(),
+            ])
+            .unwrap_err();
+        assert_eq!(e.key, "scheme.energy", "{e}");
+    }
+
+    #[test]
     fn region_outside_domain_is_rejected() {
         let base = CaseSource::resolve("sod").unwrap().text;
         let bad = base.replacen("max = [0.5]", "max = [1.5]", 1);
@@ -1448,14 +1498,15 @@ mod tests {
         let e = src(&text).parse(&[]).unwrap_err();
         assert_eq!(e.key, "gauges[0].materials", "{e}");
         assert!(e.to_string().contains("aire"), "{e}");
-        // the generated gauges see the chamber gas only; a bad refinement is refused
+        // the generated gauges see the gases (air and products), not the water; a bad
+        // refinement is refused
         let index =
             |b: &Built<2>, name: &str| b.sim.materials.iter().position(|m| m.name == name).unwrap();
         let b = s.build::<2>(&s.parse(&[]).unwrap()).unwrap();
-        let air = index(&b, "air");
+        let (air, tnt) = (index(&b, "air"), index(&b, "tnt"));
         for (_, _, mask) in &b.gauges {
             let mask = mask.as_ref().unwrap();
-            assert!(mask[air] && mask.iter().filter(|&&x| x).count() == 1);
+            assert!(mask[air] && mask[tnt] && mask.iter().filter(|&&x| x).count() == 2);
         }
         let e = s.parse(&["chamber.charge_refine=0".into()]).unwrap_err();
         assert_eq!(e.key, "chamber.charge_refine", "{e}");

@@ -282,7 +282,7 @@ impl ChamberSpec {
             .map(|(n, x)| Gauge {
                 name: n.to_string(),
                 position: x.to_vec(),
-                materials: vec![self.gas.clone()],
+                materials: vec![self.gas.clone(), self.explosive.clone()],
             })
             .collect();
         Expanded {

@@ -505,7 +505,8 @@ impl<const D: usize> Simulation<D> {
             && self.scheme.reinit_every > 0
             && self.step > 0
             && self.step.is_multiple_of(self.scheme.reinit_every);
-        let hybrid = self.scheme.density == sph::DensityMode::Hybrid;
+        let gas_number = self.scheme.density == sph::DensityMode::GasNumber;
+        let hybrid = self.scheme.density == sph::DensityMode::Hybrid || gas_number;
         if summation || reinit || hybrid {
             if hybrid {
                 let cap: Vec<f64> = self
@@ -519,10 +520,16 @@ impl<const D: usize> Simulation<D> {
                         }
                     })
                     .collect();
+                let number: Vec<bool> = self
+                    .materials
+                    .iter()
+                    .map(|m| gas_number && m.eos.is_gas())
+                    .collect();
                 self.hybrid = sph::hybrid_targets(
                     &self.particles,
                     &self.neighbours,
                     &cap,
+                    &number,
                     self.scheme.pair_kernel,
                 );
                 let n = self.particles.n_real;
@@ -549,6 +556,12 @@ impl<const D: usize> Simulation<D> {
             n: self.geometry.n(),
             g: &self.geo,
         });
+        self.scheme.gas_mask = self
+            .materials
+            .iter()
+            .enumerate()
+            .filter(|(k, m)| *k < 64 && m.eos.is_gas())
+            .fold(0, |mask, (k, _)| mask | 1 << k);
         sph::compute_rates(
             &self.particles,
             &self.neighbours,
@@ -734,7 +747,10 @@ impl<const D: usize> Simulation<D> {
         }
         self.counters.e_clip_energy += clip_energy;
         self.counters.e_clipped += clipped;
-        if self.scheme.density == sph::DensityMode::Hybrid {
+        if matches!(
+            self.scheme.density,
+            sph::DensityMode::Hybrid | sph::DensityMode::GasNumber
+        ) {
             // the closing kick must not undo the summation bound of the evaluation at x(n+1)
             sph::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
         }

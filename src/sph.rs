@@ -42,6 +42,21 @@ pub enum DensityMode {
     /// density alone lets the nearly empty, expanding products core of a chamber run to
     /// zero density (its rate sum cannot follow the expansion, see the Sedov cases).
     Hybrid,
+    /// Number density (as [`DensityMode::Number`], over all neighbours) for the gases, the
+    /// hybrid continuity density (mixed form, with the summation floor capped at the
+    /// reference density) for liquids and solids. In a chamber the products and the air
+    /// then share the volume by the particle spacing, whatever their masses (a products
+    /// particle is ~1330 times heavier than the air beside it), so that the two gases reach
+    /// one pressure; the water keeps its own integrated density, so that air compressed
+    /// against a shield does not compress the stiff water through the number sum. Each
+    /// particle's pressure term is the partner of its own density rate,
+    /// `Drho_i/Dt = sum_j w_i(j) v_ij . grad_i W_ij` with `w_i(j) = m_i` (gas),
+    /// `m_j` (liquid, same material) or `rho_i m_j/rho_j` (liquid, other material), and
+    /// `m_i Dv_i/Dt = -sum_j (p_i/rho_i^2 m_i w_i(j) + p_j/rho_j^2 m_j w_j(i)) grad_i W_ij`,
+    /// so that with [`EnergyForm::OwnPressure`] (`De_i/Dt = p_i/rho_i^2 Drho_i/Dt` plus the
+    /// viscous heating) total energy is conserved exactly, pair by pair. Needs
+    /// `momentum = "mixed"`, `continuity = "mixed"` and `energy = "own_pressure"`.
+    GasNumber,
 }
 
 impl DensityMode {
@@ -196,6 +211,18 @@ pub struct SchemeParams {
     /// hot particle cannot take the larger volume its entropy calls for, and stays a
     /// pressure spike (a "pressure blip" at a contact).
     pub conductivity: f64,
+    /// Bit `k` set: material `k` is a gas (set by the simulation from its materials; used
+    /// by [`DensityMode::GasNumber`]).
+    #[serde(skip)]
+    pub gas_mask: u64,
+}
+
+impl SchemeParams {
+    /// Whether material `mat` is marked a gas in [`SchemeParams::gas_mask`].
+    #[inline(always)]
+    pub fn is_gas(&self, mat: u16) -> bool {
+        mat < 64 && self.gas_mask >> mat & 1 == 1
+    }
 }
 
 /// Symmetrisation of the kernel of a pair `i, j` (both are symmetric in `i` and `j`, so
@@ -266,6 +293,7 @@ impl Default for SchemeParams {
             unburnt: UnburntModel::Ramp,
             pair_kernel: PairKernel::Mean,
             conductivity: 0.0,
+            gas_mask: 0,
         }
     }
 }
@@ -398,6 +426,8 @@ fn rates_of<const D: usize>(
     let mut sum_num = 0.0; // sum_j v_ij . grad W
     let mut sum_mixed = 0.0; // mass form within the material, volume form across
     let mati = p.mat[i];
+    let gas_number = prm.density == DensityMode::GasNumber;
+    let number_i = gas_number && prm.is_gas(mati);
     let mut de = 0.0;
     let mut vrel2 = 0.0;
     for &j in nl.of(i) {
@@ -433,6 +463,25 @@ fn rates_of<const D: usize>(
             MomentumForm::Volume => {
                 let inv = 1.0 / (p.m[i] * mj);
                 ((pti + pt[j]) * inv, pti * inv)
+            }
+            MomentumForm::Mixed if gas_number => {
+                // each particle's weight w(.) of its own density rate (DensityMode::GasNumber)
+                let same = p.mat[j] == mati;
+                let wi = if number_i {
+                    p.m[i] / mj
+                } else if same {
+                    1.0
+                } else {
+                    rhoi / rhoj
+                };
+                let wj = if prm.is_gas(p.mat[j]) {
+                    mj / p.m[i]
+                } else if same {
+                    1.0
+                } else {
+                    rhoj / rhoi
+                };
+                (pti * wi + pt[j] * wj, pti * wi)
             }
             MomentumForm::Mixed => {
                 if p.mat[j] == mati {
@@ -482,6 +531,7 @@ fn rates_of<const D: usize>(
     acc.drho = match (prm.density, prm.continuity) {
         // the rate of the number density m_i sum_j W_ij itself (drives h and the step)
         (DensityMode::Number, _) => p.m[i] * sum_num,
+        (DensityMode::GasNumber, _) if number_i => p.m[i] * sum_num,
         (_, ContinuityForm::Paper) => sum_mass,
         (_, ContinuityForm::Volume) => rhoi * sum_vol,
         (_, ContinuityForm::Mixed) => sum_mixed,
@@ -557,18 +607,27 @@ pub fn number_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList, 
     let rho: Vec<f64> = (0..n)
         .into_par_iter()
         .with_min_len(128)
-        .map(|i| {
-            let (xi, hi) = (pr.x[i], pr.h[i]);
-            let mut sum = kernel::w::<D>(0.0, hi);
-            for &j in nl.of(i) {
-                let j = j as usize;
-                let r = crate::vector::norm2(&crate::vector::sub(&xi, &pr.x[j])).sqrt();
-                sum += pair_w::<D>(r, hi, pr.h[j], mode);
-            }
-            pr.m[i] * sum
-        })
+        .map(|i| number_density_of(pr, nl, i, mode))
         .collect();
     p.rho[..n].copy_from_slice(&rho);
+}
+
+/// `m_i sum_j W_ij` over particle `i` itself and all its neighbours.
+#[inline]
+fn number_density_of<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    i: usize,
+    mode: PairKernel,
+) -> f64 {
+    let (xi, hi) = (p.x[i], p.h[i]);
+    let mut sum = kernel::w::<D>(0.0, hi);
+    for &j in nl.of(i) {
+        let j = j as usize;
+        let r = crate::vector::norm2(&crate::vector::sub(&xi, &p.x[j])).sqrt();
+        sum += pair_w::<D>(r, hi, p.h[j], mode);
+    }
+    p.m[i] * sum
 }
 
 /// The kernel-sum density of a [`DensityMode::is_summation`] mode (no-op for the others:
@@ -582,18 +641,20 @@ pub fn sum_density<const D: usize>(
     match mode {
         DensityMode::Summation => summation_density(p, nl, pair),
         DensityMode::Number => number_density(p, nl, pair),
-        DensityMode::Continuity | DensityMode::Hybrid => {}
+        DensityMode::Continuity | DensityMode::Hybrid | DensityMode::GasNumber => {}
     }
 }
 
 /// [`DensityMode::Hybrid`]: for every real particle, its same-material summation density
 /// and whether it is to take it outright (all of its neighbours are of its own material).
 /// A material with a finite `liquid_cap[mat]` (kg/m^3) only gets the floor, and never above
-/// the cap (its reference density, where the liquid's pressure is about zero).
+/// the cap (its reference density, where the liquid's pressure is about zero). A material
+/// marked in `number[mat]` takes its number density outright ([`DensityMode::GasNumber`]).
 pub fn hybrid_targets<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     liquid_cap: &[f64],
+    number: &[bool],
     mode: PairKernel,
 ) -> Vec<(f64, bool)> {
     (0..p.n_real)
@@ -601,6 +662,9 @@ pub fn hybrid_targets<const D: usize>(
         .with_min_len(128)
         .map(|i| {
             let mi = p.mat[i];
+            if number.get(mi as usize).copied().unwrap_or(false) {
+                return (number_density_of(p, nl, i, mode), true);
+            }
             let cap = liquid_cap.get(mi as usize).copied().unwrap_or(f64::NAN);
             if cap.is_finite() {
                 return (same_material_sums(p, nl, i, mode).0.min(cap), false);
@@ -829,27 +893,124 @@ mod tests {
             ),
             (MomentumForm::Paper, EnergyForm::Paper, mean, 1.0),
         ] {
-            let prm = SchemeParams {
-                momentum,
-                energy,
-                pair_kernel,
-                conductivity,
-                ..Default::default()
-            };
-            let mut out = Vec::new();
-            compute_rates(&p, &nl, &prm, None, &mut Vec::new(), &mut out);
-            let mut tot = [0.0; 3];
-            let mut scale = 0.0;
-            let mut power = 0.0; // d/dt of total energy: sum m (v.a + de)
-            for i in 0..p.n_real {
-                for k in 0..3 {
-                    tot[k] += p.m[i] * out[i].dv[k];
-                    scale += (p.m[i] * out[i].dv[k]).abs();
+            for density in [DensityMode::Continuity, DensityMode::GasNumber] {
+                if density == DensityMode::GasNumber && momentum != MomentumForm::Mixed {
+                    continue;
                 }
-                power += p.m[i] * (dot(&p.v[i], &out[i].dv) + out[i].de);
+                let prm = SchemeParams {
+                    momentum,
+                    energy,
+                    pair_kernel,
+                    conductivity,
+                    density,
+                    gas_mask: 0b01,
+                    ..Default::default()
+                };
+                let mut out = Vec::new();
+                compute_rates(&p, &nl, &prm, None, &mut Vec::new(), &mut out);
+                let mut tot = [0.0; 3];
+                let mut scale = 0.0;
+                let mut power = 0.0; // d/dt of total energy: sum m (v.a + de)
+                for i in 0..p.n_real {
+                    for k in 0..3 {
+                        tot[k] += p.m[i] * out[i].dv[k];
+                        scale += (p.m[i] * out[i].dv[k]).abs();
+                    }
+                    power += p.m[i] * (dot(&p.v[i], &out[i].dv) + out[i].de);
+                }
+                assert!(tot.iter().all(|t| t.abs() < 1e-12 * scale), "{tot:?}");
+                assert!(power.abs() < 1e-12 * scale, "energy rate {power}");
             }
-            assert!(tot.iter().all(|t| t.abs() < 1e-12 * scale), "{tot:?}");
-            assert!(power.abs() < 1e-12 * scale, "energy rate {power}");
+        }
+    }
+
+    /// [`DensityMode::GasNumber`] on a 2D lattice of a gas beside a liquid whose particles
+    /// are 1000 times heavier, at random pressures and velocities: every particle's
+    /// pressure work is exactly `p_i/rho_i^2 Drho_i/Dt` of its own density rate, the gas
+    /// rate is the time derivative of its number density `m_i sum_j W_ij` (checked by
+    /// moving the particles a small step and summing again) and the liquid rate is the
+    /// mixed continuity form.
+    #[test]
+    fn gas_number_forms_are_thermodynamically_consistent() {
+        let dx = 0.01;
+        let mut s = 777u64;
+        let mut rnd = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut seeds = Vec::new();
+        for i in 0..12 {
+            for j in 0..12 {
+                let liquid = i < 6;
+                let rho = if liquid { 1000.0 } else { 1.0 };
+                seeds.push(Seed::<2> {
+                    x: [
+                        i as f64 * dx + 0.1 * dx * rnd(),
+                        j as f64 * dx + 0.1 * dx * rnd(),
+                    ],
+                    v: [rnd() - 0.5, rnd() - 0.5],
+                    m: rho * dx * dx,
+                    rho: rho * (0.9 + 0.2 * rnd()),
+                    e: 1.0e5,
+                    h: 1.3 * dx * (1.0 + 0.2 * rnd()),
+                    mat: liquid as u16,
+                    t_burn: f64::INFINITY,
+                });
+            }
+        }
+        let mut p = Particles::from_seeds(&seeds, &[]);
+        for i in 0..p.len() {
+            p.p[i] = 1.0e5 * (1.0 + rnd());
+            p.c[i] = 300.0;
+        }
+        let grid = Grid::build(&p.x, 2.0 * 1.3 * 1.2 * dx);
+        let mut nl = NeighbourList::default();
+        nl.rebuild(&grid, &p.x, &p.h, p.n_real);
+        let prm = SchemeParams {
+            alpha: 0.0,
+            beta: 0.0,
+            density: DensityMode::GasNumber,
+            continuity: ContinuityForm::Mixed,
+            momentum: MomentumForm::Mixed,
+            energy: EnergyForm::OwnPressure,
+            pair_kernel: PairKernel::MaxH,
+            gas_mask: 0b01,
+            ..Default::default()
+        };
+        let mut out = Vec::new();
+        compute_rates(&p, &nl, &prm, None, &mut Vec::new(), &mut out);
+        let dt = 1.0e-9;
+        let mut moved = p.clone();
+        for i in 0..moved.len() {
+            for k in 0..2 {
+                moved.x[i][k] += dt * p.v[i][k];
+            }
+        }
+        let (mut plus, mut minus) = (moved.clone(), moved);
+        for i in 0..p.len() {
+            for k in 0..2 {
+                minus.x[i][k] -= 2.0 * dt * p.v[i][k];
+            }
+        }
+        number_density(&mut plus, &nl, PairKernel::MaxH);
+        number_density(&mut minus, &nl, PairKernel::MaxH);
+        for i in 0..p.n_real {
+            let pdv = p.p[i] / (p.rho[i] * p.rho[i]) * out[i].drho;
+            assert!(
+                (out[i].de - pdv).abs() <= 1e-12 * pdv.abs().max(1e-300),
+                "{i}: {} {pdv}",
+                out[i].de
+            );
+            if p.mat[i] == 0 {
+                let fd = (plus.rho[i] - minus.rho[i]) / (2.0 * dt);
+                assert!(
+                    (out[i].drho - fd).abs() < 1e-6 * out[i].drho.abs() + 1e-3,
+                    "{i}: {} {fd}",
+                    out[i].drho
+                );
+            }
         }
     }
 
