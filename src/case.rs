@@ -1498,12 +1498,18 @@ mod tests {
         let e = src(&text).parse(&[]).unwrap_err();
         assert_eq!(e.key, "gauges[0].materials", "{e}");
         assert!(e.to_string().contains("aire"), "{e}");
-        // the generated gauges see the gases (air and products), not the water; a bad
-        // refinement is refused
+        // the generated gauges see the chamber gas only (with gauge_products also the
+        // products, never the water); a bad refinement is refused
         let index =
             |b: &Built<2>, name: &str| b.sim.materials.iter().position(|m| m.name == name).unwrap();
         let b = s.build::<2>(&s.parse(&[]).unwrap()).unwrap();
         let (air, tnt) = (index(&b, "air"), index(&b, "tnt"));
+        for (_, _, mask) in &b.gauges {
+            let mask = mask.as_ref().unwrap();
+            assert!(mask[air] && mask.iter().filter(|&&x| x).count() == 1);
+        }
+        let with = s.parse(&["chamber.gauge_products=true".into()]).unwrap();
+        let b = s.build::<2>(&with).unwrap();
         for (_, _, mask) in &b.gauges {
             let mask = mask.as_ref().unwrap();
             assert!(mask[air] && mask[tnt] && mask.iter().filter(|&&x| x).count() == 2);

@@ -53,6 +53,14 @@ pub struct ChamberSpec {
     /// charge surface), so that a products particle is not ~1330 times heavier than the
     /// air particles it expands among (1 = the paper's layout).
     pub charge_refine: usize,
+    /// Whether the gauges read the detonation products as well as the chamber gas (default
+    /// false: the chamber gas only, and a gauge covered by products reads nothing, NaN, so
+    /// that the equilibrium test uses the others). With the paper's masses and the default
+    /// hybrid density a few heavy products particles stay compressed at kbar pressures, and
+    /// a gauge they pass would read them, not the gas. With `scheme.density =
+    /// "gas_number"` the products expand and fill the region around the axis, and `true`
+    /// reads them.
+    pub gauge_products: bool,
 }
 
 /// How the charge is initiated.
@@ -81,6 +89,7 @@ impl Default for ChamberSpec {
             walls: FaceKind::Wall,
             peak_window: 1.0e-4,
             charge_refine: 1,
+            gauge_products: false,
         }
     }
 }
@@ -282,7 +291,11 @@ impl ChamberSpec {
             .map(|(n, x)| Gauge {
                 name: n.to_string(),
                 position: x.to_vec(),
-                materials: vec![self.gas.clone(), self.explosive.clone()],
+                materials: if self.gauge_products {
+                    vec![self.gas.clone(), self.explosive.clone()]
+                } else {
+                    vec![self.gas.clone()]
+                },
             })
             .collect();
         Expanded {

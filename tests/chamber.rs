@@ -135,12 +135,22 @@ fn water_mitigates_the_blast_in_the_chamber() {
 /// pair kernel and the thermal conductivity) on a 20 x 20 chamber for 0.4 ms: the single
 /// products particle splits as it expands, and every split conserves mass and energy
 /// (the run's drift stays at the level of the time integration), with the particle count
-/// grown by exactly 3 per split.
+/// grown by exactly 3 per split; with the built-in hybrid density and with the gas number
+/// density (`scheme.density = "gas_number"`).
 #[test]
 fn products_particles_split_conserving_mass_and_energy() {
-    let out = std::env::temp_dir().join(format!("blastsph-split-test-{}", std::process::id()));
+    for density in ["hybrid", "gas_number"] {
+        split_run(density);
+    }
+}
+
+fn split_run(density: &str) {
+    let out = std::env::temp_dir().join(format!(
+        "blastsph-split-test-{density}-{}",
+        std::process::id()
+    ));
     let src = CaseSource::resolve("chamber-air").unwrap();
-    let overrides: Vec<String> = [
+    let mut overrides: Vec<String> = [
         "chamber.cells=20",
         "time.end=4e-4",
         "smoothing.volume_floor=true",
@@ -152,6 +162,7 @@ fn products_particles_split_conserving_mass_and_energy() {
     .iter()
     .map(|s| s.to_string())
     .collect();
+    overrides.push(format!("scheme.density={density}"));
     let points = [Point {
         label: "split".into(),
         overrides,
