@@ -191,6 +191,15 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
+    /// Bit `k` set: material `k` (of the first 64) is a gas.
+    fn gas_mask(&self) -> u64 {
+        self.materials
+            .iter()
+            .enumerate()
+            .filter(|(k, m)| *k < 64 && m.eos.is_gas())
+            .fold(0, |mask, (k, _)| mask | 1 << k)
+    }
+
     /// Splits the real particles that have grown much bigger than their neighbours
     /// ([`crate::refine`]) and re-evaluates the rates; needs the neighbour lists of the
     /// current positions (as left by [`Simulation::advance`]).
@@ -473,11 +482,13 @@ impl<const D: usize> Simulation<D> {
         let summation = self.scheme.density.is_summation();
         match self.smoothing.mode {
             SmoothingMode::Adaptive => {
+                let gases = self.gas_mask();
                 let hits = smoothing::correct(
                     &mut self.particles,
                     &self.grid,
                     &self.h_old,
                     &self.smoothing,
+                    gases,
                 );
                 self.counters.h_bound_hits += hits as u64;
             }
@@ -556,12 +567,7 @@ impl<const D: usize> Simulation<D> {
             n: self.geometry.n(),
             g: &self.geo,
         });
-        self.scheme.gas_mask = self
-            .materials
-            .iter()
-            .enumerate()
-            .filter(|(k, m)| *k < 64 && m.eos.is_gas())
-            .fold(0, |mask, (k, _)| mask | 1 << k);
+        self.scheme.gas_mask = self.gas_mask();
         sph::compute_rates(
             &self.particles,
             &self.neighbours,

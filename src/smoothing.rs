@@ -53,7 +53,9 @@ pub struct SmoothingParams {
     /// by the neighbour count alone its kernel stays the size of the air's, far smaller
     /// than its own volume once it expands, and its summation density (self term
     /// `m W(0, h)`) cannot fall below hundreds of kg/m^3. Use with
-    /// [`crate::sph::PairKernel::MaxH`].
+    /// [`crate::sph::PairKernel::MaxH`]. Gases only: a liquid's spray particles would
+    /// otherwise grow their kernels without bound as they separate (measured: a cavitated
+    /// water particle at 3 kg/m^3 with h = 0.19 m set a time step of 2.4e-8 s).
     pub volume_floor: bool,
 }
 
@@ -141,12 +143,15 @@ pub fn count_within<const D: usize>(grid: &Grid<D>, x: &[f64; D], h: f64) -> usi
 
 /// Correction step of section 4.4 for all real particles. `h_old` is `h` at the start of
 /// the step; the grid must hold every particle and have cells of at least
-/// `2 grow max(h_old, h)`. Returns the number of particles for which a bound was applied.
+/// `2 grow max(h_old, h)`. The volume floor applies to the materials `k` with bit `k` of
+/// `floor_mask` set (the gases). Returns the number of particles for which a bound was
+/// applied.
 pub fn correct<const D: usize>(
     p: &mut Particles<D>,
     grid: &Grid<D>,
     h_old: &[f64],
     prm: &SmoothingParams,
+    floor_mask: u64,
 ) -> usize {
     let n0 = prm.target(D) as f64;
     let tol = (prm.tolerance * n0).max(0.5);
@@ -174,7 +179,7 @@ pub fn correct<const D: usize>(
                 }
                 h = hn;
             }
-            if prm.volume_floor {
+            if prm.volume_floor && p.mat[i] < 64 && floor_mask >> p.mat[i] & 1 == 1 {
                 let h_vol = crate::kernel::initial_h(D, n0 as usize, p.m[i], p.rho[i]);
                 if h_vol > h {
                     (h, hit) = prm.clamp(h_vol, h_old[i]);
@@ -228,7 +233,7 @@ mod tests {
             ..Default::default()
         };
         let mut p = base.clone();
-        correct(&mut p, &grid, &h_old, &prm);
+        correct(&mut p, &grid, &h_old, &prm, 1);
         let h_lattice = crate::kernel::initial_h(2, prm.target(2), dx * dx, 1.0);
         assert!(
             p.h[centre] < 1.5 * h_lattice,
@@ -237,7 +242,11 @@ mod tests {
         );
         prm.volume_floor = true;
         let mut q = base.clone();
-        correct(&mut q, &grid, &h_old, &prm);
+        correct(&mut q, &grid, &h_old, &prm, 1);
+        // not for a material outside the mask (a liquid)
+        let mut r = base.clone();
+        correct(&mut r, &grid, &h_old, &prm, 0);
+        assert!((r.h[centre] - p.h[centre]).abs() < 1e-15);
         assert!(
             (q.h[centre] - 5.0 * h_lattice).abs() < 1e-12 * h_lattice,
             "{}",
