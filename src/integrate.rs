@@ -214,7 +214,13 @@ impl<const D: usize> Simulation<D> {
             return;
         }
         let gas: Vec<bool> = self.materials.iter().map(|m| m.eos.is_gas()).collect();
-        let mut which = refine::candidates(p, &self.neighbours, self.refine.ratio(D), &gas);
+        let mut which = refine::candidates(
+            p,
+            &self.neighbours,
+            self.refine.ratio(D),
+            &gas,
+            self.refine.beside_liquids,
+        );
         which.truncate((room - p.n_real) / per);
         if which.is_empty() {
             return;

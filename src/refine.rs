@@ -35,6 +35,8 @@ pub struct RefineParams {
     /// Splitting stops when the number of real particles would exceed this multiple of
     /// the initial number (a bound on the cost).
     pub max_growth: f64,
+    /// Also split gas particles that have a liquid or solid neighbour (default false).
+    pub beside_liquids: bool,
 }
 
 impl Default for RefineParams {
@@ -43,6 +45,7 @@ impl Default for RefineParams {
             split: false,
             ratio: 0.0,
             max_growth: 4.0,
+            beside_liquids: false,
         }
     }
 }
@@ -62,18 +65,23 @@ impl RefineParams {
 /// `nl` (ghosts included), of a material marked in `gas[mat]`, with every neighbour of such
 /// a material too. Liquids and solids keep the paper's particles, and so do the gas
 /// particles beside them: a precaution (not measured) against daughters smaller than the
-/// particles of a water shield slipping through the gaps between them.
+/// particles of a water shield slipping through the gaps between them (unless
+/// `beside_liquids`).
 pub fn candidates<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     ratio: f64,
     gas: &[bool],
+    beside_liquids: bool,
 ) -> Vec<usize> {
     let is_gas = |i: usize| gas.get(p.mat[i] as usize).copied().unwrap_or(false);
     (0..p.n_real)
         .filter(|&i| {
             let nb = nl.of(i);
-            if !is_gas(i) || nb.is_empty() || !nb.iter().all(|&j| is_gas(j as usize)) {
+            if !is_gas(i)
+                || nb.is_empty()
+                || !(beside_liquids || nb.iter().all(|&j| is_gas(j as usize)))
+            {
                 return false;
             }
             let mean: f64 = nb
@@ -286,12 +294,14 @@ mod tests {
         let grid = Grid::build(&p.x, 0.04);
         let mut nl = NeighbourList::default();
         nl.rebuild(&grid, &p.x, &p.h, p.n_real);
-        assert_eq!(candidates(&p, &nl, 5.0, &[true]), vec![55]);
-        assert!(candidates(&p, &nl, 5.0, &[false]).is_empty());
-        // a neighbour of a material that is not a gas (a liquid) prevents the split
+        assert_eq!(candidates(&p, &nl, 5.0, &[true], false), vec![55]);
+        assert!(candidates(&p, &nl, 5.0, &[false], false).is_empty());
+        // a neighbour of a material that is not a gas (a liquid) prevents the split,
+        // unless splitting beside liquids is asked for
         let mut q = p.clone();
         q.mat[56] = 1;
-        assert!(candidates(&q, &nl, 5.0, &[true, false]).is_empty());
-        assert_eq!(candidates(&q, &nl, 5.0, &[true, true]), vec![55]);
+        assert!(candidates(&q, &nl, 5.0, &[true, false], false).is_empty());
+        assert_eq!(candidates(&q, &nl, 5.0, &[true, false], true), vec![55]);
+        assert_eq!(candidates(&q, &nl, 5.0, &[true, true], false), vec![55]);
     }
 }
