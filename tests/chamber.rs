@@ -12,8 +12,9 @@ const CELLS: usize = 50;
 /// Shield thicknesses (units of the charge half-thickness 0.025 m) tested: the paper's
 /// contact shields that this grid resolves with at least three particles across (its cells
 /// are about 8 mm wide at the charge; the paper's 0.4 and 0.8, 10 and 20 mm, get one and
-/// two particles, and measured on this grid they raise the nearest gauge's peak: 76 and
-/// 60 bar against 57 bar without water; `blastsph paper` runs them at 100 x 100).
+/// two particles, and measured on this grid with the previous hybrid scheme they raised
+/// the nearest gauge's peak: 76 and 60 bar against 57 bar without water; `blastsph paper`
+/// runs them at 100 x 100).
 const WATER: [f64; 3] = [1.0, 1.4, 1.8];
 
 fn runs() -> (Value, Vec<Value>) {
@@ -109,7 +110,7 @@ fn water_mitigates_the_blast_in_the_chamber() {
     // water at the gauges beyond 0.1 m. At (0, 0.1), 3 cm (four cells, under two kernel
     // widths) beyond the thickest shield, the smeared front of the air next to the water
     // reaches the gauge early and the order among the shields is not resolved on this grid
-    // (measured 26.0 / 24.2 us behind water 1.0 / 1.8).
+    // (measured 20.3 / 22.7 / 19.7 us behind water 1.0 / 1.4 / 1.8).
     let n = air["gauges"].as_array().unwrap().len();
     for k in 0..n {
         let t_air = gauge(&air, k, "arrival_t");
