@@ -267,7 +267,7 @@ fn chamber_section(
         "Chamber: quarter model, walls at x = y = L = 0.5 m (REFERENCE.md section 4; the paper \
          does not give the size), {} particles, programmed burn from the centre. The gauges \
          read the chamber air only (Shepard interpolation over the air particles: blind to \
-         water spray and to the few unexpanded products particles passing over them; a gap \
+         water spray and to the products, which fill the region around the axis; a gap \
          in a trace is a time when no air covers the gauge). Arrival: the first time a \
          gauge's pressure doubles; peak: the largest pressure within 0.1 ms after it (the \
          incident shock; later reflections and late spikes are in `max_p`). The \
@@ -484,16 +484,14 @@ fn discussion(
         "- No-water equilibrium pressure: {:.1} bar against the paper's 48.3 bar ({:+.0} %), \
          {where_} the energy bracket {:.1}-{:.1} bar (with the kinetic energy gone, \
          p A = 0.3 E_products + 0.4 E_air for L = 0.5 m). The paper's 48.3 bar is below it \
-         too; it fits L = 0.525-0.61 m. Where the gauges read less than the bracket, the \
-         energy the air lacks is held by products particles that never expand: with the \
-         paper's layout a products particle is about 1330 times heavier than the air \
-         particles of the same cell size, it ends up isolated among them, and the \
-         same-material density floor m W(0, h), with h set by the air around it, keeps it \
-         at hundreds of kg/m^3 and GPa pressures (the volume-averaged gas pressure, which \
-         counts them, is {:.1} bar; kinetic energy left: {:.1e} of the total). \
-         `chamber.charge_refine` (finer charge cells) and the heavy-particle options \
-         (`smoothing.volume_floor`, `scheme.pair_kernel = \"max_h\"`, `[refine] split`, \
-         which let the products expand and split; README) study this.",
+         too; it fits L = 0.525-0.61 m. With the paper's layout a products particle is \
+         about 1330 times heavier than the air particles of the same cell size. The \
+         built-in scheme (gas number density, with the products particles split as they \
+         expand; README) lets the products fill their share of the chamber. With the earlier \
+         hybrid scheme (`--set scheme.density=hybrid`) a few heavy products particles stayed \
+         at hundreds of kg/m^3 and GPa pressures, and the gauges read below the bracket. \
+         The volume-averaged gas pressure is {:.1} bar; kinetic energy left: {:.1e} of the \
+         total.",
         p_air / 1e5,
         100.0 * (p_air / 48.3e5 - 1.0),
         lo / 1e5,
