@@ -513,9 +513,10 @@ fn discussion(
              energy that the shock and the artificial viscosity put into it, plus its share \
              of the kinetic energy that is dissipated there; the paper's sharp optimum at \
              thickness 1 depends on how the energy is shared between water and gas late in \
-             the run, which neither model resolves well (the products are only 8 x 8 \
-             particles in the quarter at 100 x 100, 3 x 3 at 50 x 50, and their particles \
-             stay compressed, see above).",
+             the run, which neither model resolves well (the products start as only 8 x 8 \
+             particles in the quarter at 100 x 100, 3 x 3 at 50 x 50, and are split as \
+             they expand; behind water the gauges near the axis end covered by products \
+             and read nothing).",
             100.0 * best.1,
             best.0
         );
