@@ -465,6 +465,8 @@ impl<const D: usize> Simulation<D> {
 
     /// Builds ghosts and the grid, corrects `h`, and evaluates the rates at the current state.
     pub fn evaluate(&mut self) {
+        // which materials are gases (the volume floor on h, the gas number density)
+        self.scheme.gas_mask = self.gas_mask();
         if self.h_old.len() != self.particles.n_real {
             self.h_old = self.particles.h[..self.particles.n_real].to_vec();
         }
@@ -488,13 +490,12 @@ impl<const D: usize> Simulation<D> {
         let summation = self.scheme.density.is_summation();
         match self.smoothing.mode {
             SmoothingMode::Adaptive => {
-                let gases = self.gas_mask();
                 let hits = smoothing::correct(
                     &mut self.particles,
                     &self.grid,
                     &self.h_old,
                     &self.smoothing,
-                    gases,
+                    self.scheme.gas_mask,
                 );
                 self.counters.h_bound_hits += hits as u64;
             }
@@ -573,7 +574,6 @@ impl<const D: usize> Simulation<D> {
             n: self.geometry.n(),
             g: &self.geo,
         });
-        self.scheme.gas_mask = self.gas_mask();
         sph::compute_rates(
             &self.particles,
             &self.neighbours,
