@@ -397,6 +397,13 @@ pub struct CaseSource {
     pub text: String,
 }
 
+/// The key a deserialisation error names (`... in `a.b``), if any.
+fn key_in_message(message: &str) -> Option<&str> {
+    let start = message.rfind("in `")? + 4;
+    let len = message[start..].find('`')?;
+    Some(&message[start..start + len]).filter(|k| !k.is_empty())
+}
+
 impl CaseSource {
     /// A built-in case by name, or a file path.
     pub fn resolve(name_or_path: &str) -> Result<Self, CaseError> {
@@ -469,11 +476,14 @@ impl CaseSource {
                     message: m,
                 })?;
             }
-            Case::deserialize(v).map_err(|e| CaseError {
-                file: format!("{} (after --set)", self.file),
-                key: "-".into(),
-                line: None,
-                message: e.to_string(),
+            Case::deserialize(v).map_err(|e| {
+                let message = e.to_string();
+                CaseError {
+                    file: format!("{} (after --set)", self.file),
+                    key: key_in_message(&message).unwrap_or("-").to_string(),
+                    line: None,
+                    message,
+                }
             })?
         };
         let mut case = case;
@@ -1516,6 +1526,15 @@ mod tests {
         }
         let e = s.parse(&["chamber.charge_refine=0".into()]).unwrap_err();
         assert_eq!(e.key, "chamber.charge_refine", "{e}");
+        // what the settling test reads: the gas mixture unless told otherwise
+        let eq = |c: &Case| c.equilibrium.unwrap().reads;
+        use crate::analysis::equilibrium::Reads;
+        assert_eq!(eq(&s.parse(&[]).unwrap()), Reads::Gas);
+        let g = s.parse(&["equilibrium.reads=gauges".into()]).unwrap();
+        assert_eq!(eq(&g), Reads::Gauges);
+        let e = s.parse(&["equilibrium.reads=air".into()]).unwrap_err();
+        assert_eq!(e.key, "equilibrium.reads", "{e}");
+        assert!(e.to_string().contains("gauges"), "{e}");
         // refined charge: k x k particles per cell, the same TNT mass
         let c = s.parse(&["chamber.charge_refine=3".into()]).unwrap();
         let b = s.build::<2>(&c).unwrap();

@@ -53,9 +53,10 @@ pub struct ChamberSpec {
     /// charge surface), so that a products particle is not ~1330 times heavier than the
     /// air particles it expands among (1 = the paper's layout).
     pub charge_refine: usize,
-    /// Whether the gauges read the detonation products as well as the chamber gas (default
-    /// false: the chamber gas only, and a gauge covered by products reads nothing, NaN, so
-    /// that the equilibrium test uses the others). With the paper's masses and the default
+    /// Whether the gauges read the detonation products as well as the chamber gas for the
+    /// peaks and arrivals (default false: the chamber gas only, and a gauge covered by
+    /// products reads nothing, NaN; the settling test reads the gas mixture either way,
+    /// `equilibrium.reads`). With the paper's masses and the default
     /// hybrid density a few heavy products particles stay compressed at kbar pressures, and
     /// a gauge they pass would read them, not the gas. With `scheme.density =
     /// "gas_number"` the products expand and fill the region around the axis, and `true`

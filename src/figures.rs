@@ -162,7 +162,7 @@ pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
     }
     let eq = dir.join("equilibrium.csv");
     if eq.exists() {
-        let (_, rows) = read_csv(&eq)?;
+        let (head, rows) = read_csv(&eq)?;
         if rows.len() > 1 {
             let pts = |c: usize| -> Vec<(f64, f64)> {
                 thin(
@@ -174,9 +174,13 @@ pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
                     2000,
                 )
             };
-            let plot = Plot::new("Chamber pressure", "time t (s)", "pressure (bar)")
+            let mut plot = Plot::new("Chamber pressure", "time t (s)", "pressure (bar)")
                 .series(Series::line("mean of the gauges", pts(1)))
                 .series(Series::dashed("volume-averaged gas", pts(3)));
+            // each gauge's reading for the settling test (columns after the fifth)
+            for (c, name) in head.iter().enumerate().skip(5) {
+                plot = plot.series(Series::line(name, pts(c)));
+            }
             let f = dir.join("equilibrium.png");
             plot.write_png(&f)?;
             out.push(f);

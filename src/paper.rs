@@ -271,10 +271,12 @@ fn chamber_section(
          in a trace is a time when no air covers the gauge). Arrival: the first time a \
          gauge's pressure doubles; peak: the largest pressure within 0.1 ms after it (the \
          incident shock; later reflections and late spikes are in `max_p`). The \
-         equilibrium pressure is the window mean of the mean gauge pressure once, over the \
-         trailing 0.5 ms, the gauges' spread (max - min)/mean and the mean's variation stay \
-         within 0.2 (`crate::analysis::equilibrium`); the run stops there, or at 5 ms with \
-         `settled: false` and the mean over the last window.\n",
+         equilibrium pressure: for it the gauges read the gas mixture (air and products, \
+         never water); it is the window mean of the mean gauge pressure once, over the \
+         trailing 0.5 ms, the gauges' time means agree within 0.2 ((max - min)/mean) and \
+         the mean stays within 0.2 of its window mean (`crate::analysis::equilibrium`); the \
+         run stops there, or at 5 ms with `settled: false` and the mean over the last \
+         window.\n",
         a["particles"]
     );
     let _ = writeln!(
@@ -515,8 +517,8 @@ fn discussion(
              thickness 1 depends on how the energy is shared between water and gas late in \
              the run, which neither model resolves well (the products start as only 8 x 8 \
              particles in the quarter at 100 x 100, 3 x 3 at 50 x 50, and are split as \
-             they expand; behind water the gauges near the axis end covered by products \
-             and read nothing).",
+             they expand; behind water a few dozen large products particles fill the \
+             region around the axis, and the gas there stays above the air's pressure).",
             100.0 * best.1,
             best.0
         );

@@ -206,11 +206,25 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
     let settling = case
         .equilibrium
         .or_else(|| case.chamber.as_ref().map(|_| Default::default()));
-    let mut monitor = settling.map(equilibrium::Monitor::new);
+    let mut monitor = settling.map(|s| equilibrium::Monitor::new(s, gauge_pts.len()));
+    // what each gauge reads for the settling test (equilibrium.reads)
+    let eq_masks: Vec<Option<&[bool]>> = gauge_pts
+        .iter()
+        .map(|(_, _, mask)| match settling.map(|s| s.reads) {
+            Some(equilibrium::Reads::Gas) => Some(gas.as_slice()),
+            _ => mask.as_deref(),
+        })
+        .collect();
+    let eq_readings = |sim: &Simulation<D>| -> Vec<f64> {
+        gauge_pts
+            .iter()
+            .zip(&eq_masks)
+            .map(|((_, x, _), mask)| sample(sim, x, *mask))
+            .collect()
+    };
     let mut gas_avg: Vec<(f64, f64)> = Vec::new();
     if let Some(m) = &mut monitor {
-        let (pb, s) = gauge_mean(&traces);
-        m.push(sim.t, pb, s);
+        m.push(sim.t, &eq_readings(&sim));
         gas_avg.push((gas_pressure(&sim, &gas).0, kinetic_fraction(&sim)));
     }
     while next_out < output_times.len() {
@@ -260,8 +274,7 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
         });
         let mut settled_now = false;
         if let Some(m) = &mut monitor {
-            let (pb, s) = gauge_mean(&traces);
-            settled_now = m.push(sim.t, pb, s) && m.params.stop;
+            settled_now = m.push(sim.t, &eq_readings(&sim)) && m.params.stop;
             gas_avg.push((gas_pressure(&sim, &gas).0, kinetic_fraction(&sim)));
         }
         if settled_now || sim.t >= target * (1.0 - 1e-12) - 1e-300 {
@@ -348,9 +361,10 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
             "spread": eq.map(|e| finite_or_null(e.spread)),
             "window": m.params.window,
             "tolerance": m.params.tolerance,
+            "reads": m.params.reads,
             "definition": "window mean of the mean gauge pressure once, over the trailing \
-                window, the gauges' relative spread (max - min)/mean and the mean's variation \
-                stay within the tolerance",
+                window, the gauges' time means agree within the tolerance ((max - min)/mean) \
+                and the mean gauge pressure stays within the tolerance of its window mean",
             "gas_volume_average_p": gas_avg.last().map(|g| finite_or_null(g.0)),
             "kinetic_fraction": gas_avg.last().map(|g| finite_or_null(g.1)),
         });
@@ -374,7 +388,7 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
                 "gas_volume_average_within": pv >= lo && pv <= hi,
             });
         }
-        write_equilibrium_csv(&opts.out.join("equilibrium.csv"), m.samples(), &gas_avg)?;
+        write_equilibrium_csv(&opts.out.join("equilibrium.csv"), m, &traces, &gas_avg)?;
     }
     if let Some(r) = &case.reference {
         let peaks: Vec<crate::verify::GaugePeak> = traces
@@ -462,21 +476,31 @@ fn write_snapshot_index(path: &Path, s: &[(usize, f64)]) -> std::io::Result<()> 
     })
 }
 
-/// `equilibrium.csv`: t, mean gauge pressure, gauge spread, volume-averaged gas pressure,
-/// kinetic energy fraction.
+/// `equilibrium.csv`: t, mean gauge pressure, the gauges' instantaneous spread,
+/// volume-averaged gas pressure, kinetic energy fraction, then each gauge's reading for the
+/// settling test (Pa; `equilibrium.reads`).
 fn write_equilibrium_csv(
     path: &Path,
-    s: &[(f64, f64, f64)],
+    m: &equilibrium::Monitor,
+    traces: &[GaugeTrace],
     gas: &[(f64, f64)],
 ) -> std::io::Result<()> {
     use std::io::Write;
     output::write_atomic(path, |w| {
-        writeln!(
+        write!(
             w,
             "t,p_gauges,gauge_spread,p_gas_volume_average,kinetic_fraction"
         )?;
-        for (r, g) in s.iter().zip(gas) {
-            writeln!(w, "{:e},{:e},{:e},{:e},{:e}", r.0, r.1, r.2, g.0, g.1)?;
+        for g in traces {
+            write!(w, ",{}", g.name)?;
+        }
+        writeln!(w)?;
+        for (k, (r, g)) in m.samples().iter().zip(gas).enumerate() {
+            write!(w, "{:e},{:e},{:e},{:e},{:e}", r.0, r.1, r.2, g.0, g.1)?;
+            for p in m.readings(k) {
+                write!(w, ",{p:e}")?;
+            }
+            writeln!(w)?;
         }
         Ok(())
     })
@@ -511,25 +535,6 @@ fn gauge_json(
             "arrival_t": g.arrival(times),
         }),
     }
-}
-
-/// Mean of the gauges' latest pressures and their relative spread (max - min)/mean.
-fn gauge_mean(traces: &[GaugeTrace]) -> (f64, f64) {
-    let last: Vec<f64> = traces
-        .iter()
-        .filter_map(|t| t.p.last().copied())
-        .filter(|p| p.is_finite())
-        .collect();
-    if last.is_empty() {
-        return (f64::NAN, f64::NAN);
-    }
-    let mean = last.iter().sum::<f64>() / last.len() as f64;
-    let (lo, hi) = last
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &p| {
-            (a.min(p), b.max(p))
-        });
-    (mean, (hi - lo) / mean.abs().max(f64::MIN_POSITIVE))
 }
 
 /// Kinetic energy over total energy.

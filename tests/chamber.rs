@@ -54,13 +54,18 @@ fn water_mitigates_the_blast_in_the_chamber() {
     // the measurements first, so that a failing run still shows them
     for (s, w) in std::iter::once((&air, 0.0)).chain(water.iter().zip(WATER)) {
         println!(
-            "water {w}: {} drift {:+.3e} p_eq {:?} settled {} | peaks {:?} | arrivals {:?}",
+            "water {w}: {} drift {:+.3e} p_eq {:?} settled {} at {:?} s, spread {:?}, gas \
+             volume average {:?} | peaks {:?} | arrivals {:?} | wall {:?} s",
             s["status"],
             s["energy_drift"].as_f64().unwrap_or(f64::NAN),
             s["equilibrium_p"].as_f64(),
             s["equilibrium"]["settled"],
+            s["equilibrium"]["t"].as_f64(),
+            s["equilibrium"]["spread"].as_f64(),
+            s["equilibrium"]["gas_volume_average_p"].as_f64(),
             (0..4).map(|k| gauge(s, k, "peak_p")).collect::<Vec<_>>(),
             (0..4).map(|k| gauge(s, k, "arrival_t")).collect::<Vec<_>>(),
+            s["wall_s"].as_f64(),
         );
     }
     for (s, w) in std::iter::once((&air, 0.0)).chain(water.iter().zip(WATER)) {
@@ -108,9 +113,12 @@ fn water_mitigates_the_blast_in_the_chamber() {
     }
     // the shock arrives later behind water at every gauge, and the later the thicker the
     // water at the gauges beyond 0.1 m. At (0, 0.1), 3 cm (four cells, under two kernel
-    // widths) beyond the thickest shield, the smeared front of the air next to the water
-    // reaches the gauge early and the order among the shields is not resolved on this grid
-    // (measured 20.3 / 22.7 / 19.7 us behind water 1.0 / 1.4 / 1.8).
+    // widths) beyond the thickest shield, the order among the shields is not fixed even
+    // in principle: 1 cm more water costs the shock about 2-3 us at the water's 3-5 km/s,
+    // and saves about as much of the air path in front of it, which the air shock driven
+    // by the shell (1.5-1.8 km/s) crosses at about 2 km/s; on this grid the smeared front
+    // of the air next to the water decides (measured 20.3 / 22.7 / 19.7 us behind water
+    // 1.0 / 1.4 / 1.8).
     let n = air["gauges"].as_array().unwrap().len();
     for k in 0..n {
         let t_air = gauge(&air, k, "arrival_t");

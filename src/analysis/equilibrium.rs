@@ -3,12 +3,18 @@
 //! gas pressure").
 //!
 //! Definition used here (as the paper read its 48 bar off the gauge histories): at every
-//! step the pressure gauges give their mean `p_bar` and their relative spread `s = (max -
-//! min) / p_bar`. The chamber has *settled* at time `t` when, over the trailing window
-//! `[t - W, t]`, every sample has `s <= tolerance` and `p_bar` varies by at most
-//! `tolerance` relative to its window mean. The equilibrium pressure is the window mean of
-//! `p_bar` at the first time the test passes. Without settling, the run reports the mean
-//! over the last window and says that it had not settled.
+//! step each pressure gauge reads the gas at its position, by default the whole gas mixture
+//! (chamber gas and detonation products, not the liquids: [`Reads::Gas`]), and the gauges
+//! give their mean `p_bar`. The chamber has *settled* at time `t` when, over the trailing
+//! window `[t - W, t]`,
+//! - the gauges' time means agree: `(max - min) / mean <= tolerance` over the gauges'
+//!   window means (the gas still sloshes about its mean; a time mean is what one reads off
+//!   a gauge history as its "constant" level), and
+//! - `p_bar` stays within `tolerance` of its window mean at every sample.
+//!
+//! The equilibrium pressure is the window mean of `p_bar` at the first time the test
+//! passes. Without settling, the run reports the mean over the last window and says that
+//! it had not settled.
 //!
 //! The volume-averaged gas pressure `sum V_i p_i / sum V_i` over the gas particles (`V_i =
 //! m_i / rho_i`; ideal gas and products, water excluded) is recorded beside it
@@ -23,16 +29,32 @@
 
 use serde::{Deserialize, Serialize};
 
+/// What the gauges read for the settling test (case key `equilibrium.reads`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reads {
+    /// The gas mixture at the gauge: every material whose EOS is a gas (air and the
+    /// detonation products), whatever the gauge's own `materials` (default).
+    #[default]
+    Gas,
+    /// The gauge's own `materials` (the chamber gauges: air only), as for the peaks; a
+    /// gauge covered by other materials reads nothing and the others decide.
+    Gauges,
+}
+
 /// Settling-detection parameters (case table `[equilibrium]`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Settling {
     /// Length `W` of the trailing window, s.
     pub window: f64,
-    /// Largest relative spread `s` and relative variation of `p_bar` in the window.
+    /// Largest relative spread of the gauges' window means, and largest relative
+    /// deviation of `p_bar` from its window mean.
     pub tolerance: f64,
     /// Stop the run as soon as the chamber has settled (`time.end` stays the limit).
     pub stop: bool,
+    /// What the gauges read.
+    pub reads: Reads,
 }
 
 impl Default for Settling {
@@ -41,6 +63,7 @@ impl Default for Settling {
             window: 5.0e-4,
             tolerance: 0.2,
             stop: true,
+            reads: Reads::Gas,
         }
     }
 }
@@ -83,6 +106,24 @@ pub fn volume_average(samples: impl Iterator<Item = (f64, f64)>) -> (f64, f64) {
     (mean, var.sqrt() / mean.abs().max(f64::MIN_POSITIVE))
 }
 
+/// Mean of the finite readings and their relative spread `(max - min) / mean`; NaN when
+/// none is finite.
+pub fn mean_and_spread(values: &[f64]) -> (f64, f64) {
+    let fin = values.iter().copied().filter(|p| p.is_finite());
+    let (mut n, mut sum, mut lo, mut hi) = (0usize, 0.0, f64::INFINITY, f64::NEG_INFINITY);
+    for p in fin {
+        n += 1;
+        sum += p;
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    if n == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    let mean = sum / n as f64;
+    (mean, (hi - lo) / mean.abs().max(f64::MIN_POSITIVE))
+}
+
 /// Result of the settling test.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Equilibrium {
@@ -92,35 +133,50 @@ pub struct Equilibrium {
     pub t: f64,
     /// Whether the settling test passed.
     pub settled: bool,
-    /// Largest spread `s` in the window.
+    /// Relative spread of the gauges' window means.
     pub spread: f64,
 }
 
-/// Collects `(t, p_bar, s)` samples and applies the settling test.
+/// Collects the gauges' readings step by step and applies the settling test.
 #[derive(Debug, Clone)]
 pub struct Monitor {
     pub params: Settling,
+    /// `(t, p_bar, instantaneous spread)` per sample.
     samples: Vec<(f64, f64, f64)>,
+    /// The readings of every sample, `n_gauges` per sample.
+    readings: Vec<f64>,
+    n_gauges: usize,
     settled: Option<Equilibrium>,
 }
 
 impl Monitor {
-    pub fn new(params: Settling) -> Self {
+    pub fn new(params: Settling, n_gauges: usize) -> Self {
         Monitor {
             params,
             samples: Vec::new(),
+            readings: Vec::new(),
+            n_gauges,
             settled: None,
         }
     }
 
-    /// All samples `(t, p_bar, s)`.
+    /// All samples `(t, p_bar, s)`, `s` the gauges' instantaneous relative spread.
     pub fn samples(&self) -> &[(f64, f64, f64)] {
         &self.samples
     }
 
-    /// Adds a sample; returns true the first time the chamber counts as settled.
-    pub fn push(&mut self, t: f64, p_bar: f64, spread: f64) -> bool {
-        self.samples.push((t, p_bar, spread));
+    /// The gauges' readings at sample `k`, Pa.
+    pub fn readings(&self, k: usize) -> &[f64] {
+        &self.readings[k * self.n_gauges..(k + 1) * self.n_gauges]
+    }
+
+    /// Adds the gauges' readings at time `t` (NaN: the gauge reads nothing); returns true
+    /// the first time the chamber counts as settled.
+    pub fn push(&mut self, t: f64, readings: &[f64]) -> bool {
+        assert_eq!(readings.len(), self.n_gauges, "one reading per gauge");
+        let (p_bar, s) = mean_and_spread(readings);
+        self.samples.push((t, p_bar, s));
+        self.readings.extend_from_slice(readings);
         if self.settled.is_some() || t < self.params.window {
             return false;
         }
@@ -130,6 +186,30 @@ impl Monitor {
             return true;
         }
         false
+    }
+
+    /// Time-weighted (trapezoid) mean over samples `start..` of `value(k)`, skipping the
+    /// intervals where it is not finite; NaN when none is.
+    fn time_mean(&self, start: usize, value: impl Fn(usize) -> f64) -> f64 {
+        let (mut acc, mut dur) = (0.0, 0.0);
+        for k in start + 1..self.samples.len() {
+            let (a, b) = (value(k - 1), value(k));
+            if a.is_finite() && b.is_finite() {
+                let dt = self.samples[k].0 - self.samples[k - 1].0;
+                acc += 0.5 * (a + b) * dt;
+                dur += dt;
+            }
+        }
+        if dur > 0.0 {
+            acc / dur
+        } else {
+            let v = value(start);
+            if v.is_finite() {
+                v
+            } else {
+                f64::NAN
+            }
+        }
     }
 
     /// Window statistics at time `t` (the test applied to `[t - W, t]`).
@@ -145,22 +225,20 @@ impl Monitor {
                 spread: f64::NAN,
             };
         }
-        // time-weighted mean of p_bar (steps are not uniform)
-        let (mut acc, mut dur) = (0.0, 0.0);
-        for w in win.windows(2) {
-            let dt = w[1].0 - w[0].0;
-            acc += 0.5 * (w[0].1 + w[1].1) * dt;
-            dur += dt;
-        }
-        let mean = if dur > 0.0 { acc / dur } else { win[0].1 };
+        let mean = self.time_mean(start, |k| self.samples[k].1);
+        let gauge_means: Vec<f64> = (0..self.n_gauges)
+            .map(|g| self.time_mean(start, |k| self.readings[k * self.n_gauges + g]))
+            .collect();
+        let (_, spread) = mean_and_spread(&gauge_means);
         let (lo, hi) = win
             .iter()
+            .filter(|s| s.1.is_finite())
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
                 (a.min(s.1), b.max(s.1))
             });
-        let spread = win.iter().map(|s| s.2).fold(0.0, f64::max);
         let tol = self.params.tolerance;
         let settled = t - win[0].0 >= 0.99 * self.params.window
+            && mean.is_finite()
             && spread <= tol
             && (hi - mean).abs() <= tol * mean
             && (mean - lo).abs() <= tol * mean;
@@ -203,19 +281,22 @@ mod tests {
 
     #[test]
     fn decaying_oscillation_settles_at_its_mean() {
-        // p_bar = 50 bar (1 + 0.5 exp(-t/tau) sin(w t)), spread decaying the same way
+        // two gauges 5 MPa (1 + a sin(w t) -+ a/2), a = 0.5 exp(-t/tau): p_bar = 5 MPa (1 +
+        // a sin(w t)), the gauges' offset decaying the same way
         let prm = Settling {
             window: 1.0e-3,
             tolerance: 0.05,
-            stop: true,
+            ..Default::default()
         };
-        let mut m = Monitor::new(prm);
+        let mut m = Monitor::new(prm, 2);
         let tau = 1.0e-3;
         let mut first = None;
         for k in 0..20_000 {
             let t = k as f64 * 1.0e-6;
             let a = 0.5 * (-t / tau).exp();
-            if m.push(t, 5.0e6 * (1.0 + a * (2.0e4 * t).sin()), a) && first.is_none() {
+            let p = 1.0 + a * (2.0e4 * t).sin();
+            let r = [5.0e6 * (p - 0.5 * a), 5.0e6 * (p + 0.5 * a)];
+            if m.push(t, &r) && first.is_none() {
                 first = Some(t);
             }
         }
@@ -228,12 +309,49 @@ mod tests {
     }
 
     #[test]
+    fn sloshing_about_a_common_level_settles() {
+        // gauges in antiphase, +-30 % about 4 MPa for ever: each instant they differ by 60 %,
+        // but p_bar is constant and their time means agree to the truncated period
+        let mut m = Monitor::new(Settling::default(), 2);
+        let w = 2.0 * std::f64::consts::PI / 1.0e-4;
+        let mut first = None;
+        for k in 0..2_000 {
+            let t = k as f64 * 1.0e-6;
+            let s = 0.3 * (w * t).sin();
+            if m.push(t, &[4.0e6 * (1.0 + s), 4.0e6 * (1.0 - s)]) && first.is_none() {
+                first = Some(t);
+            }
+        }
+        let eq = m.result().unwrap();
+        assert!(eq.settled);
+        // as soon as the first full window of 0.5 ms is in
+        assert!((first.unwrap() - 5.0e-4).abs() < 2.0e-6, "{first:?}");
+        assert!((eq.p - 4.0e6).abs() < 1e-9 * 4.0e6, "{}", eq.p);
+        assert!(eq.spread < 0.05, "{}", eq.spread);
+    }
+
+    #[test]
+    fn a_lasting_difference_between_gauges_never_settles() {
+        // steady readings, but one gauge 30 % above the other: spread 0.26 > 0.2
+        let mut m = Monitor::new(Settling::default(), 3);
+        for k in 0..2_000 {
+            let t = k as f64 * 1.0e-6;
+            // the third gauge is covered (reads nothing): the other two decide
+            m.push(t, &[4.0e6, 5.2e6, f64::NAN]);
+        }
+        let eq = m.result().unwrap();
+        assert!(!eq.settled);
+        assert!((eq.spread - 1.2 / 4.6).abs() < 1e-12, "{}", eq.spread);
+        assert!((eq.p - 4.6e6).abs() < 1e-6, "{}", eq.p);
+    }
+
+    #[test]
     fn growing_pressure_never_settles() {
-        let mut m = Monitor::new(Settling::default());
+        let mut m = Monitor::new(Settling::default(), 1);
         for k in 0..10_000 {
             let t = k as f64 * 1.0e-6;
             // grows by e^0.5 = 1.65 over every default window of 0.5 ms
-            m.push(t, 1.0e6 * (t / 1.0e-3).exp(), 0.0);
+            m.push(t, &[1.0e6 * (t / 1.0e-3).exp()]);
         }
         assert!(!m.result().unwrap().settled);
     }
