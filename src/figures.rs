@@ -174,7 +174,9 @@ pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
                     2000,
                 )
             };
+            // log axis: the blast (kbar) and the late level (tens of bar) both readable
             let mut plot = Plot::new("Chamber pressure", "time t (s)", "pressure (bar)")
+                .log_y()
                 .series(Series::line("mean of the gauges", pts(1)))
                 .series(Series::dashed("volume-averaged gas", pts(3)));
             // each gauge's reading for the settling test (columns after the fifth)
