@@ -273,7 +273,7 @@ fn chamber_section(
          incident shock; later reflections and late spikes are in `max_p`). The \
          equilibrium pressure: for it the gauges read the gas mixture (air and products, \
          never water); it is the window mean of the mean gauge pressure once, over the \
-         trailing 0.5 ms, the gauges' time means agree within 0.2 ((max - min)/mean) and \
+         trailing 1 ms, the gauges' time means agree within 0.2 ((max - min)/mean) and \
          the mean stays within 0.2 of its window mean (`crate::analysis::equilibrium`); the \
          run stops there, or at 5 ms with `settled: false` and the mean over the last \
          window.\n",

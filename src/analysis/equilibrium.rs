@@ -46,7 +46,9 @@ pub enum Reads {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Settling {
-    /// Length `W` of the trailing window, s.
+    /// Length `W` of the trailing window, s (default 1 ms: longer than the period, about
+    /// 0.6 ms, at which the gas of the paper's chamber sloshes; with 0.5 ms a window that
+    /// caught one high phase settled 15 % above the late level).
     pub window: f64,
     /// Largest relative spread of the gauges' window means, and largest relative
     /// deviation of `p_bar` from its window mean.
@@ -60,7 +62,7 @@ pub struct Settling {
 impl Default for Settling {
     fn default() -> Self {
         Settling {
-            window: 5.0e-4,
+            window: 1.0e-3,
             tolerance: 0.2,
             stop: true,
             reads: Reads::Gas,
@@ -324,8 +326,9 @@ mod tests {
         }
         let eq = m.result().unwrap();
         assert!(eq.settled);
-        // as soon as the first full window of 0.5 ms is in
-        assert!((first.unwrap() - 5.0e-4).abs() < 2.0e-6, "{first:?}");
+        // as soon as the first full window is in
+        let w = Settling::default().window;
+        assert!((first.unwrap() - w).abs() < 2.0e-6, "{first:?}");
         assert!((eq.p - 4.0e6).abs() < 1e-9 * 4.0e6, "{}", eq.p);
         assert!(eq.spread < 0.05, "{}", eq.spread);
     }
@@ -350,7 +353,7 @@ mod tests {
         let mut m = Monitor::new(Settling::default(), 1);
         for k in 0..10_000 {
             let t = k as f64 * 1.0e-6;
-            // grows by e^0.5 = 1.65 over every default window of 0.5 ms
+            // grows by e^0.5 = 1.65 every 0.5 ms
             m.push(t, &[1.0e6 * (t / 1.0e-3).exp()]);
         }
         assert!(!m.result().unwrap().settled);
