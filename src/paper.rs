@@ -315,12 +315,13 @@ fn chamber_section(
     // Table 4
     let _ = writeln!(
         md,
-        "### Contact water shield (Table 4, Figs. 9-12)\n\n| water thickness | p_eq (bar) | normalised (%) | paper p_eq (bar) | paper (%) | energy drift | status |\n|---|---|---|---|---|---|---|"
+        "### Contact water shield (Table 4, Figs. 9-12)\n\n| water thickness | p_eq (bar) | settled at | normalised (%) | paper p_eq (bar) | paper (%) | energy drift | status |\n|---|---|---|---|---|---|---|---|"
     );
     let _ = writeln!(
         md,
-        "| 0 | {:.1} | 100 | 48.3 | 100 | {:+.2e} | {} |",
+        "| 0 | {:.1} | {} | 100 | 48.3 | 100 | {:+.2e} | {} |",
         p_air / 1e5,
+        settled_at(a),
         f(&a["energy_drift"]),
         a["status"].as_str().unwrap_or("?")
     );
@@ -330,8 +331,9 @@ fn chamber_section(
         rows.push((*w, p / p_air));
         let _ = writeln!(
             md,
-            "| {w} | {:.1} | {:.1} | {pp} | {:.1} | {:+.2e} | {} |",
+            "| {w} | {:.1} | {} | {:.1} | {pp} | {:.1} | {:+.2e} | {} |",
             p / 1e5,
+            settled_at(s),
             100.0 * p / p_air,
             100.0 * pp / 48.3,
             f(&s["energy_drift"]),
@@ -416,14 +418,15 @@ fn chamber_section(
     // non-contact
     let _ = writeln!(
         md,
-        "### Air gap before the water (section 7.3, Figs. 13-16)\n\n| gap | water | p_eq (bar) | normalised (%) | paper (bar) | paper (%) | status |\n|---|---|---|---|---|---|---|"
+        "### Air gap before the water (section 7.3, Figs. 13-16)\n\n| gap | water | p_eq (bar) | settled at | normalised (%) | paper (bar) | paper (%) | status |\n|---|---|---|---|---|---|---|---|"
     );
     for ((_, s), (g, w, pb, pc)) in gap.iter().zip(&NON_CONTACT) {
         let p = f(&s["equilibrium_p"]);
         let _ = writeln!(
             md,
-            "| {g} | {w} | {:.1} | {:.1} | {pb} | {pc} | {} |",
+            "| {g} | {w} | {:.1} | {} | {:.1} | {pb} | {pc} | {} |",
             p / 1e5,
+            settled_at(s),
             100.0 * p / p_air,
             s["status"].as_str().unwrap_or("?")
         );
@@ -433,6 +436,15 @@ fn chamber_section(
     }
     discussion(md, p_air, &rows, gap, a, contact);
     Ok(())
+}
+
+/// When the run's chamber settled (`2.38 ms`), or `not settled (mean of the last window)`.
+fn settled_at(s: &serde_json::Value) -> String {
+    let e = &s["equilibrium"];
+    match (e["settled"].as_bool(), e["t"].as_f64()) {
+        (Some(true), Some(t)) => format!("{:.2} ms", t * 1e3),
+        _ => "not settled (mean of the last window)".into(),
+    }
 }
 
 /// Links to the density and pressure scatter plots of a run that exist.
