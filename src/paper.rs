@@ -557,5 +557,16 @@ fn discussion(
             100.0 * f(&s["equilibrium_p"]) / p_air
         );
     }
+    if !gap.is_empty() {
+        let _ = writeln!(
+            md,
+            "- The gap cases are the least trustworthy here: at 50 x 50 the hot, light gap air \
+             was seen to pass through a shield only 3 particles thick (at 20 us none of the \
+             gap-air particles was left inside the water, and air crossed the water layer \
+             at 10-15 km/s), and reached the nearest gauge ahead of the water; nothing in \
+             the scheme stops one material's particles from passing between another's. \
+             Check the gap runs' snapshots before using their numbers."
+        );
+    }
     let _ = writeln!(md);
 }
