@@ -191,12 +191,17 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// Bit `k` set: material `k` (of the first 64) is a gas.
+    /// Per material: whether its EOS is a gas (the chamber gas and the products).
+    pub fn gas_materials(&self) -> Vec<bool> {
+        self.materials.iter().map(|m| m.eos.is_gas()).collect()
+    }
+
+    /// [`Simulation::gas_materials`] as bits: bit `k` set for a gas material `k < 64`.
     fn gas_mask(&self) -> u64 {
-        self.materials
+        self.gas_materials()
             .iter()
             .enumerate()
-            .filter(|(k, m)| *k < 64 && m.eos.is_gas())
+            .filter(|&(k, &g)| k < 64 && g)
             .fold(0, |mask, (k, _)| mask | 1 << k)
     }
 
@@ -213,7 +218,7 @@ impl<const D: usize> Simulation<D> {
         if p.n_real + per > room {
             return;
         }
-        let gas: Vec<bool> = self.materials.iter().map(|m| m.eos.is_gas()).collect();
+        let gas = self.gas_materials();
         let mut which = refine::candidates(
             p,
             &self.neighbours,
@@ -539,9 +544,9 @@ impl<const D: usize> Simulation<D> {
                     })
                     .collect();
                 let number: Vec<bool> = self
-                    .materials
-                    .iter()
-                    .map(|m| gas_number && m.eos.is_gas())
+                    .gas_materials()
+                    .into_iter()
+                    .map(|g| gas_number && g)
                     .collect();
                 self.hybrid = sph::hybrid_targets(
                     &self.particles,

@@ -186,7 +186,7 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
     let mass0 = sim.total_mass();
     let energy0 = sim.total_energy();
     let mut times = vec![0.0];
-    let gas: Vec<bool> = sim.materials.iter().map(|m| m.eos.is_gas()).collect();
+    let gas = sim.gas_materials();
     let mut traces: Vec<GaugeTrace> = gauge_pts
         .iter()
         .map(|(n, x, mask)| GaugeTrace {

@@ -114,11 +114,11 @@ fn water_mitigates_the_blast_in_the_chamber() {
     // the shock arrives later behind water at every gauge, and the later the thicker the
     // water at the gauges beyond 0.1 m. At (0, 0.1), 3 cm (four cells, under two kernel
     // widths) beyond the thickest shield, the order among the shields is not fixed even
-    // in principle: 1 cm more water costs the shock about 2-3 us at the water's 3-5 km/s,
-    // and saves about as much of the air path in front of it, which the air shock driven
-    // by the shell (1.5-1.8 km/s) crosses at about 2 km/s; on this grid the smeared front
-    // of the air next to the water decides (measured 20.3 / 22.7 / 19.7 us behind water
-    // 1.0 / 1.4 / 1.8).
+    // in principle. An estimate: 1 cm more water costs the shock about 2-3 us (at an
+    // assumed 3-5 km/s in the water) and shortens the air path in front of the shield by
+    // 1 cm, about 5 us for the air shock driven by the shell (measured at 1.5-1.8 km/s; the
+    // air shock at about 2 km/s). On this grid the smeared front of the air next to the
+    // water decides (measured 20.3 / 22.7 / 19.7 us behind water 1.0 / 1.4 / 1.8).
     let n = air["gauges"].as_array().unwrap().len();
     for k in 0..n {
         let t_air = gauge(&air, k, "arrival_t");
