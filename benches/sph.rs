@@ -7,5 +7,5 @@ fn main() {
     } else {
         20
     };
-    blastsph::bench::print_lattice_bench(&[10_000, 100_000], steps).unwrap();
+    blastsph::job::bench::print_lattice_bench(&[10_000, 100_000], steps).unwrap();
 }

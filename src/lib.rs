@@ -2,35 +2,34 @@
 //! after Liu, Liu & Lam, "Investigations into water mitigation using a meshless particle
 //! method", Shock Waves 12 (2002). SI units everywhere.
 //!
-//! Data flow of one step (owned by [`integrate::Simulation`]): EOS -> ghosts
-//! ([`boundary`]) -> grid ([`neighbors`]) -> smoothing-length correction ([`smoothing`]) ->
-//! pair rates ([`sph`]) -> leapfrog update ([`integrate`]). One source for 1D, 2D and 3D:
-//! everything is generic over the dimension `D`.
+//! The parts, from the bottom up (each folder's module doc says what it owns and may use):
+//!
+//! * [`vector`]: fixed-size vector helpers, a leaf;
+//! * [`physics`]: kernel, equations of state, materials, detonation, the SPH scheme;
+//! * [`engine`]: particle arrays, neighbour search, boundaries, smoothing length,
+//!   refinement and the one time loop ([`engine::integrate::Simulation`]);
+//! * [`setup`]: case files, validation, layouts, the chamber generator;
+//! * [`exact`]: exact and similarity solutions (Riemann, Sedov, Taylor wave), a leaf;
+//! * [`measure`]: equilibrium test and comparison with references;
+//! * [`output`]: files, ParaView, plots;
+//! * [`job`]: a run, sweeps, the paper's reproduction, benchmarks.
+//!
+//! The command line (`src/main.rs`, `src/cli/`) is the only code that touches the terminal.
+//!
+//! Data flow of one step (owned by [`engine::integrate::Simulation`]): EOS -> ghosts
+//! ([`engine::boundary`]) -> grid ([`engine::neighbors`]) -> smoothing-length correction
+//! ([`engine::smoothing`]) -> pair rates ([`physics::scheme`]) -> leapfrog update. One
+//! source for 1D, 2D and 3D: everything is generic over the dimension `D`.
 
 // `!(x > 0.0)` is used on purpose: it also rejects NaN. Index loops over `0..D` are the
 // clearest form for small fixed-size vectors.
 #![allow(clippy::neg_cmp_op_on_partial_ord, clippy::needless_range_loop)]
 
-pub mod analysis;
-pub mod bench;
-pub mod boundary;
-pub mod case;
-pub mod chamber;
-pub mod detonation;
-pub mod eos;
-pub mod figures;
-pub mod integrate;
-pub mod kernel;
-pub mod material;
-pub mod neighbors;
+pub mod engine;
+pub mod exact;
+pub mod job;
+pub mod measure;
 pub mod output;
-pub mod paper;
-pub mod particles;
-pub mod plot;
-pub mod refine;
-pub mod run;
-pub mod smoothing;
-pub mod sph;
-pub mod study;
+pub mod physics;
+pub mod setup;
 pub mod vector;
-pub mod verify;

@@ -1,8 +1,8 @@
 //! `blastsph` command-line program.
 
 use anyhow::{bail, Context};
-use blastsph::case::{CaseSource, BUILTIN};
-use blastsph::run::{self, RunOptions};
+use blastsph::job::run::{self, RunOptions};
+use blastsph::setup::case::{CaseSource, BUILTIN};
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 
@@ -166,7 +166,7 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
                     dir.display()
                 );
             }
-            let files = blastsph::figures::plot_run_dir(&dir)
+            let files = blastsph::output::figures::plot_run_dir(&dir)
                 .with_context(|| format!("plotting {}", dir.display()))?;
             if files.is_empty() {
                 bail!(
@@ -203,7 +203,7 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             print_summary(&summary, &opts.out);
             Ok(())
         }
-        Cmd::Bench { n, steps } => blastsph::bench::print_lattice_bench(&n, steps),
+        Cmd::Bench { n, steps } => blastsph::job::bench::print_lattice_bench(&n, steps),
         Cmd::Paper {
             out,
             set,
@@ -218,14 +218,14 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             chamber_set.extend(set);
             let cores = rayon::current_num_threads();
             let jobs = jobs.unwrap_or(cores).max(1);
-            let opts = blastsph::paper::PaperOptions {
+            let opts = blastsph::job::paper::PaperOptions {
                 out: out.unwrap_or_else(|| PathBuf::from("runs/paper")),
                 chamber_set,
                 jobs,
                 threads: (cores / jobs).max(1),
                 chamber_only,
             };
-            let report = blastsph::paper::reproduce(&opts)?;
+            let report = blastsph::job::paper::reproduce(&opts)?;
             println!("report: {}", report.display());
             Ok(())
         }
@@ -240,12 +240,12 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             let src = CaseSource::resolve(&case)?;
             let c = src.parse(&set)?;
             let (key, values) =
-                blastsph::study::parse_values(&param).map_err(anyhow::Error::msg)?;
+                blastsph::job::sweep::parse_values(&param).map_err(anyhow::Error::msg)?;
             let mut points = Vec::new();
             if !reference.is_empty() {
                 let mut o = set.clone();
                 o.extend(reference.iter().cloned());
-                points.push(blastsph::study::Point {
+                points.push(blastsph::job::sweep::Point {
                     label: format!("reference {}", reference.join(" ")),
                     overrides: o,
                 });
@@ -253,7 +253,7 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             for v in &values {
                 let mut o = set.clone();
                 o.push(format!("{key}={v}"));
-                points.push(blastsph::study::Point {
+                points.push(blastsph::job::sweep::Point {
                     label: format!("{key}={v}"),
                     overrides: o,
                 });
@@ -261,31 +261,31 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             let cores = rayon::current_num_threads();
             let jobs = jobs.unwrap_or(cores).clamp(1, points.len());
             let threads = (cores / jobs).max(1);
-            let out = out.unwrap_or_else(|| blastsph::study::default_out(&c.name));
+            let out = out.unwrap_or_else(|| blastsph::job::sweep::default_out(&c.name));
             eprintln!(
                 "sweep of {}: {} runs, {jobs} at a time with {threads} thread(s) each, into {}",
                 c.name,
                 points.len(),
                 out.display()
             );
-            let sums = blastsph::study::run_all(&src, &points, &out, jobs, threads)?;
+            let sums = blastsph::job::sweep::run_all(&src, &points, &out, jobs, threads)?;
             let (refs, rest) = if reference.is_empty() {
                 (None, &sums[..])
             } else {
                 (Some(&sums[0]), &sums[1..])
             };
             let pts = &points[points.len() - rest.len()..];
-            let mut table = blastsph::study::table(pts, rest, refs);
+            let mut table = blastsph::job::sweep::table(pts, rest, refs);
             if let Some(r) = refs {
                 // the reference itself as the first row (ratios 1)
-                let t0 = blastsph::study::table(&points[..1], &sums[..1], Some(r));
+                let t0 = blastsph::job::sweep::table(&points[..1], &sums[..1], Some(r));
                 table.rows.insert(0, t0.rows[0].clone());
             }
             let md = table.write(&out, "sweep")?;
             println!("{md}");
             if let Some(r) = refs {
                 println!("relative to the reference ({}):", reference.join(" "));
-                for line in blastsph::study::ratio_summary(pts, rest, r) {
+                for line in blastsph::job::sweep::ratio_summary(pts, rest, r) {
                     println!("  {line}");
                 }
             }

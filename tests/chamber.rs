@@ -3,8 +3,8 @@
 //! every chamber run must get right (conservation, no particle leaving the chamber, exact
 //! material masses from the layer geometry).
 
-use blastsph::case::CaseSource;
-use blastsph::study::{self, Point};
+use blastsph::job::sweep::{self, Point};
+use blastsph::setup::case::CaseSource;
 use serde_json::Value;
 
 /// Cells per axis of the quarter chamber in these tests (the paper: 100).
@@ -37,7 +37,7 @@ fn runs() -> (Value, Vec<Value>) {
     let jobs = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .clamp(1, 4);
-    let mut s = study::run_all(&src, &points, &out, jobs, threads).unwrap();
+    let mut s = sweep::run_all(&src, &points, &out, jobs, threads).unwrap();
     let _ = std::fs::remove_dir_all(&out);
     let air = s.remove(0);
     (air, s)
@@ -140,7 +140,7 @@ fn water_mitigates_the_blast_in_the_chamber() {
     }
 }
 
-/// The heavy-particle options (`crate::refine` with the volume floor on h, the larger-h
+/// The heavy-particle options (`crate::engine::refine` with the volume floor on h, the larger-h
 /// pair kernel and the thermal conductivity) on a 20 x 20 chamber for 0.4 ms: the single
 /// products particle splits as it expands, and every split conserves mass and energy
 /// (the run's drift stays at the level of the time integration), with the particle count
@@ -176,7 +176,7 @@ fn split_run(density: &str) {
         label: "split".into(),
         overrides,
     }];
-    let s = study::run_all(&src, &points, &out, 1, 1).unwrap().remove(0);
+    let s = sweep::run_all(&src, &points, &out, 1, 1).unwrap().remove(0);
     let _ = std::fs::remove_dir_all(&out);
     assert_eq!(s["status"], "completed", "{}", s["error"]);
     let splits = s["counters"]["splits"].as_u64().unwrap();

@@ -1,13 +1,13 @@
 //! Verification against exact solutions (run with `cargo test --release`).
 
-use blastsph::analysis::riemann::{Primitive, RiemannProblem};
-use blastsph::case::CaseSource;
-use blastsph::run::{run, RunOptions};
-use blastsph::verify;
+use blastsph::exact::riemann::{Primitive, RiemannProblem};
+use blastsph::job::run::{run, RunOptions};
+use blastsph::measure::verify;
+use blastsph::setup::case::CaseSource;
 
 /// Runs a built-in case of dimension `D` quietly into a temporary folder; the run must
 /// complete.
-fn run_case<const D: usize>(case: &str, set: &[&str]) -> blastsph::run::RunReport<D> {
+fn run_case<const D: usize>(case: &str, set: &[&str]) -> blastsph::job::run::RunReport<D> {
     let src = CaseSource::resolve(case).unwrap();
     let sets: Vec<String> = set.iter().map(|s| s.to_string()).collect();
     let c = src.parse(&sets).unwrap();
@@ -23,7 +23,7 @@ fn run_case<const D: usize>(case: &str, set: &[&str]) -> blastsph::run::RunRepor
     r
 }
 
-fn run_1d(case: &str, set: &[&str]) -> blastsph::run::RunReport<1> {
+fn run_1d(case: &str, set: &[&str]) -> blastsph::job::run::RunReport<1> {
     run_case::<1>(case, set)
 }
 
@@ -124,7 +124,7 @@ fn results_do_not_depend_on_thread_count() {
 /// the JWL products of the simulation detonate to that CJ state (JWL gives 20.99 GPa at the
 /// CJ point), so the gamma = 3 curve (19.57 GPa) would misplace the whole fan by 7 %.
 /// Resolution 2000 particles on 0.1 m (half the case's 4000) to keep the suite fast.
-fn slab(case: &str, t_end: f64) -> Vec<(f64, blastsph::verify::SlabMetrics)> {
+fn slab(case: &str, t_end: f64) -> Vec<(f64, blastsph::measure::verify::SlabMetrics)> {
     let src = CaseSource::resolve(case).unwrap();
     let c = src
         .parse(&["particles.spacing=5e-5".into(), format!("time.end={t_end}")])
@@ -211,7 +211,7 @@ fn summation_density_is_the_state_density() {
         sim.advance(f64::INFINITY).unwrap();
     }
     let mut q = sim.particles.clone();
-    blastsph::sph::summation_density(&mut q, &sim.neighbours, sim.scheme.pair_kernel);
+    blastsph::physics::scheme::summation_density(&mut q, &sim.neighbours, sim.scheme.pair_kernel);
     let n = q.n_real;
     assert_eq!(q.rho[..n], sim.particles.rho[..n]);
 }
@@ -269,8 +269,8 @@ fn sedov3d_shock_radius_within_5_percent() {
 /// continuity equation with the geometric term must reproduce; true mass is conserved.
 #[test]
 fn homologous_expansion_in_planar_cylindrical_spherical_geometry() {
-    use blastsph::particles::{Particles, Seed};
-    use blastsph::sph::Geometry;
+    use blastsph::engine::particles::{Particles, Seed};
+    use blastsph::physics::scheme::Geometry;
     for (geo, n) in [
         (Geometry::Planar, 0),
         (Geometry::Cylindrical, 1),
@@ -292,18 +292,18 @@ fn homologous_expansion_in_planar_cylindrical_spherical_geometry() {
                 }
             })
             .collect();
-        let mats: Vec<_> = blastsph::material::BUILTIN
+        let mats: Vec<_> = blastsph::physics::material::BUILTIN
             .iter()
-            .map(|n| blastsph::material::builtin(n).unwrap())
+            .map(|n| blastsph::physics::material::builtin(n).unwrap())
             .collect();
         assert_eq!(mats[4].name, "inert");
-        let planes = vec![blastsph::boundary::Plane {
+        let planes = vec![blastsph::engine::boundary::Plane {
             axis: 0,
             pos: 0.0,
             upper: false,
-            kind: blastsph::boundary::FaceKind::Symmetry,
+            kind: blastsph::engine::boundary::FaceKind::Symmetry,
         }];
-        let mut sim = blastsph::integrate::Simulation::new(
+        let mut sim = blastsph::engine::integrate::Simulation::new(
             Particles::from_seeds(&seeds, &[]),
             mats,
             Default::default(),

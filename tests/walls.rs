@@ -1,6 +1,6 @@
 //! Rigid walls (type-II mirrors plus type-I repulsion, paper section 4.5).
 
-use blastsph::case::CaseSource;
+use blastsph::setup::case::CaseSource;
 
 fn boxed_gas(extra: &str) -> CaseSource {
     let text = format!(

@@ -1,10 +1,10 @@
 //! Throughput measurement on 2D lattices, shared by `blastsph bench` and `cargo bench`.
 
-use crate::boundary::{FaceKind, Plane};
-use crate::integrate::{Simulation, StepParams};
-use crate::material;
-use crate::neighbors::Grid;
-use crate::particles::{Particles, Seed};
+use crate::engine::boundary::{FaceKind, Plane};
+use crate::engine::integrate::{Simulation, StepParams};
+use crate::engine::neighbors::Grid;
+use crate::engine::particles::{Particles, Seed};
+use crate::physics::material;
 use std::time::Instant;
 
 /// A square 2D lattice of about `n` air particles at rest with a small hot spot, in a box
@@ -15,7 +15,7 @@ pub fn lattice_2d(n: usize) -> Simulation<2> {
     let air = material::builtin("air").unwrap();
     let rho = 1.0;
     let m = rho * dx * dx;
-    let h = crate::kernel::initial_h(2, 21, m, rho);
+    let h = crate::physics::kernel::initial_h(2, 21, m, rho);
     let mut seeds = Vec::with_capacity(side * side);
     for j in 0..side {
         for i in 0..side {
@@ -85,12 +85,13 @@ pub fn measure(n: usize, steps: usize) -> Throughput {
     let mut g = Grid::<2>::default();
     let t1 = Instant::now();
     let reps = 10;
-    let cell = crate::neighbors::cell_size(&sim.particles.h);
+    let cell = crate::engine::neighbors::cell_size(&sim.particles.h);
     for _ in 0..reps {
         g.rebuild(&sim.particles.x, cell);
         let mut c = 0usize;
         for i in 0..np {
-            c += crate::smoothing::count_within(&g, &sim.particles.x[i], sim.particles.h[i]);
+            c +=
+                crate::engine::smoothing::count_within(&g, &sim.particles.x[i], sim.particles.h[i]);
         }
         std::hint::black_box(c);
     }

@@ -1,7 +1,7 @@
 //! Outputs, each written atomically (to a temporary name in the same folder, then renamed):
 //! `final.csv`, `gauges.csv`, `summary.json`, ParaView `.vtu` snapshots and a `.pvd` series.
 
-use crate::particles::Particles;
+use crate::engine::particles::Particles;
 use crate::vector::to3;
 use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};

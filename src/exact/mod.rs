@@ -8,9 +8,9 @@
 //! * [`taylor`]: planar Chapman-Jouguet detonation followed by the Taylor
 //!   rarefaction, for a rigid wall or a free end at the initiation plane.
 //!
-//! Everything here is plain `std` and independent of the rest of the crate.
+//! Everything here is plain `std` and independent of the rest of the crate: a leaf that
+//! measure and the tests compare against.
 
-pub mod equilibrium;
 pub mod riemann;
 pub mod sedov;
 pub mod taylor;

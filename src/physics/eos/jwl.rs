@@ -1,6 +1,6 @@
 //! Jones-Wilkins-Lee (JWL) EOS, eq. (2): TNT detonation products.
 
-use crate::eos::EquationOfState;
+use crate::physics::eos::EquationOfState;
 
 /// JWL equation of state, eq. (2) (Dobratz 1981), with eta = rho / rho0:
 ///
@@ -70,8 +70,8 @@ impl EquationOfState for Jwl {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::eos::test_util::{fd_sound_speed_sq, rel};
-    use crate::eos::IdealGas;
+    use crate::physics::eos::test_util::{fd_sound_speed_sq, rel};
+    use crate::physics::eos::IdealGas;
 
     const E0: f64 = 4.29e6;
 

@@ -8,7 +8,7 @@
 //! TNT) from `(rho0, E0)`, i.e. its pressure jumps to 8.38 GPa and the sequence of burns
 //! builds the front up to the CJ state. `instantaneous` burns everything at t = 0.
 
-use crate::particles::Particles;
+use crate::engine::particles::Particles;
 use serde::{Deserialize, Serialize};
 
 /// How an explosive region is initiated.

@@ -1,6 +1,6 @@
 //! Water, polynomial EOS of Chisum & Shin (1997), eqs. (7)/(8): the default water model.
 
-use crate::eos::EquationOfState;
+use crate::physics::eos::EquationOfState;
 
 /// Polynomial water EOS, eqs. (7)/(8) (Chisum & Shin 1997, fit to Steinberg's
 /// Hugoniot), with mu = rho/rho0 - 1 and e per unit mass:
@@ -98,7 +98,7 @@ impl EquationOfState for WaterPoly {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::eos::test_util::{fd_sound_speed_sq, rel};
+    use crate::physics::eos::test_util::{fd_sound_speed_sq, rel};
 
     #[test]
     fn reference_sound_speed() {

@@ -9,15 +9,15 @@
 //! except that with summation density the density is not integrated: it is the summation
 //! at x(n+1) computed by the evaluation.
 
-use crate::boundary::{self, Plane};
-use crate::detonation;
-use crate::eos::EquationOfState;
-use crate::material::Material;
-use crate::neighbors::{self, Grid, NeighbourList};
-use crate::particles::Particles;
-use crate::refine::{self, RefineParams};
-use crate::smoothing::{self, SmoothingMode, SmoothingParams};
-use crate::sph::{self, Rates, SchemeParams};
+use crate::engine::boundary::{self, Plane};
+use crate::engine::neighbors::{self, Grid, NeighbourList};
+use crate::engine::particles::Particles;
+use crate::engine::refine::{self, RefineParams};
+use crate::engine::smoothing::{self, SmoothingMode, SmoothingParams};
+use crate::physics::detonation;
+use crate::physics::eos::EquationOfState;
+use crate::physics::material::Material;
+use crate::physics::scheme::{self, Rates, SchemeParams};
 use crate::vector::{norm2, Vector};
 use serde::{Deserialize, Serialize};
 
@@ -71,7 +71,7 @@ pub struct Counters {
     /// Hybrid density: particle updates given the same-material summation density
     /// (interior particles, and interface particles whose continuity density fell below it).
     pub rho_resummed: u64,
-    /// Particles split into `2^D` daughters ([`crate::refine`]).
+    /// Particles split into `2^D` daughters ([`crate::engine::refine`]).
     pub splits: u64,
 }
 
@@ -95,7 +95,7 @@ pub struct Simulation<const D: usize> {
     pub stepping: StepParams,
     pub planes: Vec<Plane>,
     /// Quasi-1D symmetry (planar unless a 1D case says otherwise).
-    pub geometry: sph::Geometry,
+    pub geometry: scheme::Geometry,
     /// Initial radius of every real and fixed particle, m (quasi-1D geometry).
     pub r0: Vec<f64>,
     geo: Vec<f64>,
@@ -137,7 +137,7 @@ pub struct Simulation<const D: usize> {
     hybrid: Vec<(f64, bool)>,
     evaluated: bool,
     dt_first: f64,
-    /// Particle splitting ([`crate::refine`]); off by default.
+    /// Particle splitting ([`crate::engine::refine`]); off by default.
     pub refine: RefineParams,
     /// Number of real particles at the first split check (bounds the growth).
     n_initial: usize,
@@ -160,7 +160,7 @@ impl<const D: usize> Simulation<D> {
             smoothing,
             stepping,
             planes,
-            geometry: sph::Geometry::Planar,
+            geometry: scheme::Geometry::Planar,
             r0: Vec::new(),
             geo: Vec::new(),
             t: 0.0,
@@ -206,7 +206,7 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Splits the real particles that have grown much bigger than their neighbours
-    /// ([`crate::refine`]) and re-evaluates the rates; needs the neighbour lists of the
+    /// ([`crate::engine::refine`]) and re-evaluates the rates; needs the neighbour lists of the
     /// current positions (as left by [`Simulation::advance`]).
     fn refine_particles(&mut self) {
         let p = &self.particles;
@@ -253,7 +253,7 @@ impl<const D: usize> Simulation<D> {
         let mut clipped = 0u64;
         for i in 0..p.n_fixed_end {
             let mat = &self.materials[p.mat[i] as usize];
-            if self.scheme.unburnt == sph::UnburntModel::Ramp && p.t_burn[i].is_finite() {
+            if self.scheme.unburnt == scheme::UnburntModel::Ramp && p.t_burn[i].is_finite() {
                 let f = match (mat.explosive, mat.rho0) {
                     (Some(ex), Some(r0)) => {
                         detonation::burn_fraction(self.t, p.t_burn[i], ex.velocity, p.h[i]).max(
@@ -269,7 +269,7 @@ impl<const D: usize> Simulation<D> {
             }
             if detonation::unburnt(p, i, self.t) {
                 let (pr, c) = match (self.scheme.unburnt, mat.rho0, mat.explosive) {
-                    (sph::UnburntModel::Compressible, Some(r0), Some(ex)) if p.rho[i] > r0 => {
+                    (scheme::UnburntModel::Compressible, Some(r0), Some(ex)) if p.rho[i] > r0 => {
                         let pref = mat.eos.pressure(r0, ex.e0);
                         let (pe, c, _) = mat.eos.state(p.rho[i], p.e[i], floor);
                         ((pe - pref).max(0.0), c)
@@ -289,13 +289,13 @@ impl<const D: usize> Simulation<D> {
             }
             p.p[i] = pr;
             p.c[i] = c;
-            clamped += (cl && !matches!(mat.eos, crate::eos::Eos::Inert(_))) as u64;
+            clamped += (cl && !matches!(mat.eos, crate::physics::eos::Eos::Inert(_))) as u64;
         }
         self.counters.c2_clamped += clamped;
         self.counters.p_clipped += clipped;
     }
 
-    /// Adds the type-I wall force (crate::boundary::wall_repulsion) to the real particles'
+    /// Adds the type-I wall force (crate::engine::boundary::wall_repulsion) to the real particles'
     /// accelerations. The force must be conservative, or a chamber gains energy at every
     /// wall reflection (measured: +50 % in 250 us with `r0 = h/3` and `D` the running
     /// maximum of `|v|^2 + c^2`), so both parameters are constants: `r0` is a property of
@@ -392,7 +392,7 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Sets the quasi-1D geometry (1D only); records the initial radii.
-    pub fn set_geometry(&mut self, g: sph::Geometry) {
+    pub fn set_geometry(&mut self, g: scheme::Geometry) {
         self.geometry = g;
         self.r0 = self.particles.x[..self.particles.n_fixed_end]
             .iter()
@@ -403,7 +403,7 @@ impl<const D: usize> Simulation<D> {
     /// Fills `g = (r/r0)^n` for all particles (ghosts take their source's); false when
     /// planar.
     fn update_geo(&mut self) -> bool {
-        if self.geometry == sph::Geometry::Planar || D != 1 {
+        if self.geometry == scheme::Geometry::Planar || D != 1 {
             return false;
         }
         let n = self.geometry.n();
@@ -425,7 +425,7 @@ impl<const D: usize> Simulation<D> {
     /// True-mass weight of particle i: 1 (planar) or the shell measure at r0.
     #[inline]
     fn weight(&self, i: usize) -> f64 {
-        if self.geometry == sph::Geometry::Planar {
+        if self.geometry == scheme::Geometry::Planar {
             1.0
         } else {
             self.geometry.measure(self.r0[i])
@@ -509,7 +509,7 @@ impl<const D: usize> Simulation<D> {
                 for _ in 0..if summation { 2 } else { 1 } {
                     if summation {
                         self.refresh_neighbours();
-                        sph::sum_density(
+                        scheme::sum_density(
                             self.scheme.density,
                             &mut self.particles,
                             &self.neighbours,
@@ -528,8 +528,8 @@ impl<const D: usize> Simulation<D> {
             && self.scheme.reinit_every > 0
             && self.step > 0
             && self.step.is_multiple_of(self.scheme.reinit_every);
-        let gas_number = self.scheme.density == sph::DensityMode::GasNumber;
-        let hybrid = self.scheme.density == sph::DensityMode::Hybrid || gas_number;
+        let gas_number = self.scheme.density == scheme::DensityMode::GasNumber;
+        let hybrid = self.scheme.density == scheme::DensityMode::Hybrid || gas_number;
         if summation || reinit || hybrid {
             if hybrid {
                 let cap: Vec<f64> = self
@@ -548,7 +548,7 @@ impl<const D: usize> Simulation<D> {
                     .into_iter()
                     .map(|g| gas_number && g)
                     .collect();
-                self.hybrid = sph::hybrid_targets(
+                self.hybrid = scheme::hybrid_targets(
                     &self.particles,
                     &self.neighbours,
                     &cap,
@@ -556,17 +556,17 @@ impl<const D: usize> Simulation<D> {
                     self.scheme.pair_kernel,
                 );
                 let n = self.particles.n_real;
-                let changed = sph::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
+                let changed = scheme::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
                 self.counters.rho_resummed += changed as u64;
             } else if summation {
-                sph::sum_density(
+                scheme::sum_density(
                     self.scheme.density,
                     &mut self.particles,
                     &self.neighbours,
                     self.scheme.pair_kernel,
                 );
             } else {
-                sph::shepard_density(
+                scheme::shepard_density(
                     &mut self.particles,
                     &self.neighbours,
                     self.scheme.pair_kernel,
@@ -575,11 +575,11 @@ impl<const D: usize> Simulation<D> {
             self.update_eos();
             boundary::refresh_ghosts(&mut self.particles);
         }
-        let geo = self.update_geo().then(|| sph::GeoFactors {
+        let geo = self.update_geo().then(|| scheme::GeoFactors {
             n: self.geometry.n(),
             g: &self.geo,
         });
-        sph::compute_rates(
+        scheme::compute_rates(
             &self.particles,
             &self.neighbours,
             &self.scheme,
@@ -588,8 +588,8 @@ impl<const D: usize> Simulation<D> {
             &mut self.rates,
         );
         self.apply_wall_repulsion();
-        if self.scheme.unburnt == sph::UnburntModel::Hold {
-            // unreacted explosive is held at rest with its state unchanged (crate::detonation)
+        if self.scheme.unburnt == scheme::UnburntModel::Hold {
+            // unreacted explosive is held at rest with its state unchanged (crate::physics::detonation)
             for i in 0..self.particles.n_real {
                 let p = &self.particles;
                 if detonation::unburnt(p, i, self.t) {
@@ -665,7 +665,7 @@ impl<const D: usize> Simulation<D> {
     /// Advances by one step of at most `dt_limit` seconds; returns the step taken.
     pub fn advance(&mut self, dt_limit: f64) -> Result<f64, Unphysical> {
         let dt = self.step_once(dt_limit)?;
-        if self.refine.split && self.geometry == sph::Geometry::Planar {
+        if self.refine.split && self.geometry == scheme::Geometry::Planar {
             self.refine_particles();
         }
         Ok(dt)
@@ -766,10 +766,10 @@ impl<const D: usize> Simulation<D> {
         self.counters.e_clipped += clipped;
         if matches!(
             self.scheme.density,
-            sph::DensityMode::Hybrid | sph::DensityMode::GasNumber
+            scheme::DensityMode::Hybrid | scheme::DensityMode::GasNumber
         ) {
             // the closing kick must not undo the summation bound of the evaluation at x(n+1)
-            sph::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
+            scheme::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
         }
         self.check()?;
         Ok(dt)
@@ -829,7 +829,7 @@ impl<const D: usize> Simulation<D> {
         self.grid.for_each_within(q, 2.0 * self.h_max, |j, _, r2| {
             let h = p.h[j];
             if r2 < 4.0 * h * h && only.is_none_or(|m| m[p.mat[j] as usize]) {
-                let w = p.m[j] / p.rho[j] * crate::kernel::w::<D>(r2.sqrt(), h);
+                let w = p.m[j] / p.rho[j] * crate::physics::kernel::w::<D>(r2.sqrt(), h);
                 num += w * p.p[j];
                 den += w;
             }

@@ -3,7 +3,7 @@
 //! Layout of every array: `[0, n_real)` real particles that evolve, `[n_real, n_fixed_end)`
 //! fixed particles (they take part in the sums but never move or change, e.g. the ends of
 //! a shock tube or type-I wall particles), then `[n_fixed_end, len)` ghost (mirror)
-//! particles, rebuilt every step by [`crate::boundary`].
+//! particles, rebuilt every step by [`crate::engine::boundary`].
 
 use crate::vector::Vector;
 

@@ -1,6 +1,6 @@
 //! Ideal (gamma-law) gas, eq. (3): air.
 
-use crate::eos::EquationOfState;
+use crate::physics::eos::EquationOfState;
 
 /// Ideal gas, eq. (3): p = (gamma - 1) rho e.
 ///
@@ -36,7 +36,7 @@ impl EquationOfState for IdealGas {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::eos::test_util::{fd_sound_speed_sq, rel};
+    use crate::physics::eos::test_util::{fd_sound_speed_sq, rel};
 
     #[test]
     fn one_bar_air() {

@@ -2,9 +2,9 @@
 //! across the runs, with one table (CSV and Markdown) of every measured quantity normalised
 //! to a reference run (for the chamber: the run without water).
 
-use crate::case::CaseSource;
-use crate::output;
-use crate::run::{self, RunOptions};
+use crate::job::run::{self, RunOptions};
+use crate::output::files;
+use crate::setup::case::CaseSource;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -282,7 +282,7 @@ impl Table {
     /// Writes `NAME.csv` and `NAME.md` into `dir`; returns the Markdown text.
     pub fn write(&self, dir: &Path, name: &str) -> std::io::Result<String> {
         use std::io::Write;
-        output::write_atomic(&dir.join(format!("{name}.csv")), |w| {
+        files::write_atomic(&dir.join(format!("{name}.csv")), |w| {
             writeln!(w, "{}", self.header.join(","))?;
             for r in &self.rows {
                 writeln!(w, "{}", r.join(","))?;
@@ -290,7 +290,7 @@ impl Table {
             Ok(())
         })?;
         let md = self.markdown();
-        output::write_atomic(&dir.join(format!("{name}.md")), |w| {
+        files::write_atomic(&dir.join(format!("{name}.md")), |w| {
             w.write_all(md.as_bytes())
         })?;
         Ok(md)

@@ -2,7 +2,7 @@
 //! and the end of a run draw the same thing): gauge pressure histories, 1D profiles with
 //! the exact solution beside them, and the energy / burn history.
 
-use crate::plot::{Plot, Series};
+use crate::output::plot::{Plot, Series};
 use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
@@ -147,7 +147,7 @@ pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
                 (ip, "pressure", "p (Pa)", "pressure"),
             ] {
                 let out_f = dir.join(format!("particles_{k:04}_{name}.png"));
-                crate::plot::write_scatter(
+                crate::output::plot::write_scatter(
                     &out_f,
                     &format!("{what} at t = {us:.0} us"),
                     &x,

@@ -14,12 +14,12 @@
 //! (the daughters' centre of mass is the parent's position unless a plane is nearer than
 //! half the cube side, in which case the pattern is shifted inside). Particles next to a
 //! liquid or solid do not split (see [`candidates`]). Used with
-//! [`crate::smoothing::SmoothingParams::volume_floor`] and [`crate::sph::PairKernel::MaxH`],
+//! [`crate::engine::smoothing::SmoothingParams::volume_floor`] and [`crate::physics::scheme::PairKernel::MaxH`],
 //! which let a heavy particle's volume grow in the first place.
 
-use crate::boundary::{FaceKind, Plane};
-use crate::neighbors::NeighbourList;
-use crate::particles::{Particles, Seed};
+use crate::engine::boundary::{FaceKind, Plane};
+use crate::engine::neighbors::NeighbourList;
+use crate::engine::particles::{Particles, Seed};
 use serde::{Deserialize, Serialize};
 
 /// Parameters of the particle splitting (case section `[refine]`).
@@ -282,7 +282,7 @@ mod tests {
     /// Only particles much bigger than their neighbours are candidates.
     #[test]
     fn candidates_are_the_particles_bigger_than_their_neighbours() {
-        use crate::neighbors::Grid;
+        use crate::engine::neighbors::Grid;
         let mut seeds = Vec::new();
         for i in 0..10 {
             for j in 0..10 {

@@ -13,7 +13,7 @@
 //!   force acts along the wall normal at the particle's distance `r` from it; they are not
 //!   added to the SPH sums, where the mirrors already complete the kernel support.
 
-use crate::particles::Particles;
+use crate::engine::particles::Particles;
 use crate::vector::Vector;
 use serde::{Deserialize, Serialize};
 
@@ -161,7 +161,7 @@ pub fn reflect_crossings<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::particles::Seed;
+    use crate::engine::particles::Seed;
 
     fn seed(x: [f64; 2], v: [f64; 2]) -> Seed<2> {
         Seed {

@@ -1,6 +1,6 @@
 //! Water, Mie-Grueneisen EOS with a cubic Us-Up Hugoniot, eqs. (5)/(6).
 
-use crate::eos::EquationOfState;
+use crate::physics::eos::EquationOfState;
 
 /// Mie-Grueneisen EOS, eqs. (5)/(6), with mu = rho/rho0 - 1 and E = rho0 e the
 /// internal energy per unit *reference* volume (Pa), as the paper states below (6):
@@ -111,8 +111,8 @@ impl EquationOfState for MieGruneisen {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::eos::test_util::{fd_sound_speed_sq, rel};
-    use crate::eos::WaterPoly;
+    use crate::physics::eos::test_util::{fd_sound_speed_sq, rel};
+    use crate::physics::eos::WaterPoly;
 
     #[test]
     fn reference_sound_speed() {

@@ -1,7 +1,7 @@
 //! Inert material: unreacted explosive before the detonation front reaches it
 //! (REFERENCE.md 1: "inert, p = 0, at rest").
 
-use crate::eos::EquationOfState;
+use crate::physics::eos::EquationOfState;
 
 /// Inert material, p = 0 and c^2 = 0: unreacted explosive (REFERENCE.md 1).
 ///
@@ -28,7 +28,7 @@ impl EquationOfState for Inert {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::eos::test_util::fd_sound_speed_sq;
+    use crate::physics::eos::test_util::fd_sound_speed_sq;
 
     #[test]
     fn zero_pressure_and_sound_speed() {

@@ -1,10 +1,10 @@
 //! The job: runs a built case to its end time with gauges, snapshots, progress reports and
 //! the summary, and keeps what it had when the simulation goes unphysical.
 
-use crate::analysis::equilibrium;
-use crate::case::Built;
-use crate::integrate::{Simulation, Unphysical};
-use crate::output;
+use crate::engine::integrate::{Simulation, Unphysical};
+use crate::measure::equilibrium;
+use crate::output::files;
+use crate::setup::case::Built;
 use crate::vector::Vector;
 use serde_json::json;
 use std::io::IsTerminal;
@@ -202,7 +202,7 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
     let mut particle_steps: u64 = 0;
     let mut pair_count: u64 = 0;
     let mut error = None;
-    // closed chambers: watch the gas pressure settle (crate::analysis::equilibrium)
+    // closed chambers: watch the gas pressure settle (crate::measure::equilibrium)
     let settling = case
         .equilibrium
         .or_else(|| case.chamber.as_ref().map(|_| Default::default()));
@@ -287,7 +287,7 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
             }
             if D == 2 {
                 // particle snapshots for the scatter figures (paper Figs. 7, 11-16)
-                output::write_particles_csv(
+                files::write_particles_csv(
                     &opts.out.join(format!("particles_{next_out:04}.csv")),
                     &sim.particles,
                     &names,
@@ -297,9 +297,9 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
             }
             if opts.snapshots {
                 let file = format!("snap_{next_out:04}.vtu");
-                output::write_vtu(&opts.out.join(&file), &sim.particles, sim.t)?;
+                files::write_vtu(&opts.out.join(&file), &sim.particles, sim.t)?;
                 pvd.push((sim.t, file));
-                output::write_pvd(&opts.out.join(format!("{}.pvd", case.name)), &pvd)?;
+                files::write_pvd(&opts.out.join(format!("{}.pvd", case.name)), &pvd)?;
             }
             next_out += 1;
         }
@@ -311,7 +311,7 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
     let wall = started.elapsed().as_secs_f64();
     let gnames: Vec<String> = traces.iter().map(|g| g.name.clone()).collect();
     let gp: Vec<Vec<f64>> = traces.iter().map(|g| g.p.clone()).collect();
-    output::write_gauges_csv(&opts.out.join("gauges.csv"), &gnames, &times, &gp)?;
+    files::write_gauges_csv(&opts.out.join("gauges.csv"), &gnames, &times, &gp)?;
     write_history(&opts.out.join("history.csv"), &history)?;
     let (state_file, stale) = if error.is_some() {
         ("failed_state.csv", "final.csv")
@@ -320,7 +320,7 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
     };
     // a file left by an earlier run into the same folder must not pass for this run's
     let _ = std::fs::remove_file(opts.out.join(stale));
-    output::write_particles_csv(&opts.out.join(state_file), &sim.particles, &names)?;
+    files::write_particles_csv(&opts.out.join(state_file), &sim.particles, &names)?;
     let mass1 = sim.total_mass();
     let energy1 = sim.total_energy();
     let threads = rayon::current_num_threads();
@@ -391,7 +391,7 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
         write_equilibrium_csv(&opts.out.join("equilibrium.csv"), m, &traces, &gas_avg)?;
     }
     if let Some(r) = &case.reference {
-        let peaks: Vec<crate::verify::GaugePeak> = traces
+        let peaks: Vec<crate::measure::verify::GaugePeak> = traces
             .iter()
             .map(|g| {
                 (
@@ -401,17 +401,17 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
                 )
             })
             .collect();
-        summary["verification"] = crate::verify::compare(r, &sim.particles, sim.t, &peaks);
-        if let crate::verify::Reference::Cole { .. } = r {
+        summary["verification"] = crate::measure::verify::compare(r, &sim.particles, sim.t, &peaks);
+        if let crate::measure::verify::Reference::Cole { .. } = r {
             write_cole_csv(
                 &opts.out.join("peaks.csv"),
                 &summary["verification"]["peaks"],
             )?;
         }
     }
-    output::write_json(&opts.out.join("summary.json"), &summary)?;
+    files::write_json(&opts.out.join("summary.json"), &summary)?;
     if opts.plots {
-        if let Err(e) = crate::figures::plot_run_dir(&opts.out) {
+        if let Err(e) = crate::output::figures::plot_run_dir(&opts.out) {
             eprintln!("warning: figures not written: {e}");
         }
     }
@@ -427,7 +427,7 @@ pub fn run<const D: usize>(built: Built<D>, opts: &RunOptions) -> anyhow::Result
 /// `peaks.csv`: gauge, R/a, R (m), SPH peak (Pa), Cole peak (Pa), ratio.
 fn write_cole_csv(path: &Path, rows: &serde_json::Value) -> std::io::Result<()> {
     use std::io::Write;
-    output::write_atomic(path, |w| {
+    files::write_atomic(path, |w| {
         writeln!(w, "gauge,r_over_a,r,peak_sph,peak_cole,ratio")?;
         for r in rows.as_array().into_iter().flatten() {
             writeln!(
@@ -457,7 +457,10 @@ fn gas_pressure<const D: usize>(sim: &Simulation<D>, gas: &[bool]) -> (f64, f64)
 }
 
 /// Real particles outside the domain box (a wall crossing also stops the run).
-fn escaped_particles<const D: usize>(sim: &Simulation<D>, domain: &crate::case::Domain) -> usize {
+fn escaped_particles<const D: usize>(
+    sim: &Simulation<D>,
+    domain: &crate::setup::case::Domain,
+) -> usize {
     let p = &sim.particles;
     (0..p.n_real)
         .filter(|&i| (0..D).any(|k| !(p.x[i][k] >= domain.min[k] && p.x[i][k] <= domain.max[k])))
@@ -467,7 +470,7 @@ fn escaped_particles<const D: usize>(sim: &Simulation<D>, domain: &crate::case::
 /// `snapshots.csv`: index and time (s) of every `particles_NNNN.csv`.
 fn write_snapshot_index(path: &Path, s: &[(usize, f64)]) -> std::io::Result<()> {
     use std::io::Write;
-    output::write_atomic(path, |w| {
+    files::write_atomic(path, |w| {
         writeln!(w, "index,t")?;
         for (k, t) in s {
             writeln!(w, "{k},{t:e}")?;
@@ -486,7 +489,7 @@ fn write_equilibrium_csv(
     gas: &[(f64, f64)],
 ) -> std::io::Result<()> {
     use std::io::Write;
-    output::write_atomic(path, |w| {
+    files::write_atomic(path, |w| {
         write!(
             w,
             "t,p_gauges,gauge_spread,p_gas_volume_average,kinetic_fraction"
@@ -513,7 +516,7 @@ fn write_equilibrium_csv(
 fn gauge_json(
     g: &GaugeTrace,
     times: &[f64],
-    chamber: Option<&crate::chamber::ChamberSpec>,
+    chamber: Option<&crate::setup::chamber::ChamberSpec>,
 ) -> serde_json::Value {
     match chamber {
         Some(c) => {
@@ -553,7 +556,7 @@ struct HistoryRow {
 
 fn history_row<const D: usize>(sim: &Simulation<D>, names: &[String]) -> HistoryRow {
     let (k, i) = sim.energies();
-    let b = crate::detonation::burnt_fraction(&sim.particles, sim.t).unwrap_or(f64::NAN);
+    let b = crate::physics::detonation::burnt_fraction(&sim.particles, sim.t).unwrap_or(f64::NAN);
     let (who, why) = sim.dt_limiter;
     let mat = sim
         .particles
@@ -570,7 +573,7 @@ fn history_row<const D: usize>(sim: &Simulation<D>, names: &[String]) -> History
 
 fn write_history(path: &Path, rows: &[HistoryRow]) -> std::io::Result<()> {
     use std::io::Write;
-    output::write_atomic(path, |w| {
+    files::write_atomic(path, |w| {
         writeln!(
             w,
             "t,dt,kinetic,internal,total,burnt_fraction,dt_limited_by,dt_limiting_material"
@@ -592,7 +595,7 @@ fn write_history(path: &Path, rows: &[HistoryRow]) -> std::io::Result<()> {
 fn write_profile<const D: usize>(
     path: &Path,
     sim: &Simulation<D>,
-    reference: Option<&crate::verify::Reference>,
+    reference: Option<&crate::measure::verify::Reference>,
 ) -> std::io::Result<()> {
     use std::io::Write;
     let p = &sim.particles;
@@ -604,7 +607,7 @@ fn write_profile<const D: usize>(
             .partial_cmp(&p.x[b][0])
             .unwrap_or(std::cmp::Ordering::Equal)
     });
-    output::write_atomic(path, |w| {
+    files::write_atomic(path, |w| {
         write!(w, "t,x,rho,u,p,e,h,material")?;
         if with_exact {
             write!(w, ",rho_exact,u_exact,p_exact")?;

@@ -8,8 +8,8 @@
 //! value at the start of the step and to `[h_min, h_max]`; every time a bound bites it is
 //! counted (REFERENCE.md section 7).
 
-use crate::neighbors::Grid;
-use crate::particles::Particles;
+use crate::engine::neighbors::Grid;
+use crate::engine::particles::Particles;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -53,7 +53,7 @@ pub struct SmoothingParams {
     /// by the neighbour count alone its kernel stays the size of the air's, far smaller
     /// than its own volume once it expands, and its summation density (self term
     /// `m W(0, h)`) cannot fall below hundreds of kg/m^3. Use with
-    /// [`crate::sph::PairKernel::MaxH`]. Gases only: a liquid's spray particles would
+    /// [`crate::physics::scheme::PairKernel::MaxH`]. Gases only: a liquid's spray particles would
     /// otherwise grow their kernels without bound as they separate (measured: a cavitated
     /// water particle at 3 kg/m^3 with h = 0.19 m set a time step of 2.4e-8 s).
     pub volume_floor: bool,
@@ -79,7 +79,7 @@ impl SmoothingParams {
     /// Target count for dimension `d`.
     pub fn target(&self, d: usize) -> usize {
         if self.neighbours == 0 {
-            crate::kernel::default_neighbours(d)
+            crate::physics::kernel::default_neighbours(d)
         } else {
             self.neighbours
         }
@@ -125,7 +125,7 @@ pub fn from_density<const D: usize>(
     let n0 = prm.target(D);
     let mut hits = 0;
     for i in 0..p.n_real {
-        let target = crate::kernel::initial_h(D, n0, p.m[i], p.rho[i]);
+        let target = crate::physics::kernel::initial_h(D, n0, p.m[i], p.rho[i]);
         let (h, hit) = prm.clamp(target, h_old[i]);
         p.h[i] = h;
         hits += hit as usize;
@@ -180,7 +180,7 @@ pub fn correct<const D: usize>(
                 h = hn;
             }
             if prm.volume_floor && p.mat[i] < 64 && floor_mask >> p.mat[i] & 1 == 1 {
-                let h_vol = crate::kernel::initial_h(D, n0 as usize, p.m[i], p.rho[i]);
+                let h_vol = crate::physics::kernel::initial_h(D, n0 as usize, p.m[i], p.rho[i]);
                 if h_vol > h {
                     (h, hit) = prm.clamp(h_vol, h_old[i]);
                 }
@@ -199,7 +199,7 @@ pub fn correct<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::particles::Seed;
+    use crate::engine::particles::Seed;
 
     /// A particle 25 times heavier than its lattice neighbours at their density has the
     /// volume of 25 of them: by the count alone its `h` is the lattice's, with the volume
@@ -234,7 +234,7 @@ mod tests {
         };
         let mut p = base.clone();
         correct(&mut p, &grid, &h_old, &prm, 1);
-        let h_lattice = crate::kernel::initial_h(2, prm.target(2), dx * dx, 1.0);
+        let h_lattice = crate::physics::kernel::initial_h(2, prm.target(2), dx * dx, 1.0);
         assert!(
             p.h[centre] < 1.5 * h_lattice,
             "{} vs {h_lattice}",

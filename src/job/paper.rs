@@ -2,9 +2,9 @@
 //! writes a report folder (`report.md` with the paper's published numbers beside ours, and
 //! the figures as PNG).
 
-use crate::case::CaseSource;
-use crate::plot::{Plot, Series};
-use crate::study::{self, Point};
+use crate::job::sweep::{self, Point};
+use crate::output::plot::{Plot, Series};
+use crate::setup::case::CaseSource;
 use serde_json::Value;
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -101,7 +101,7 @@ pub fn reproduce(opts: &PaperOptions) -> anyhow::Result<PathBuf> {
         .iter()
         .map(|&k| (src_of(jobs[k].case), jobs[k].point.clone()))
         .collect();
-    let res = study::run_many(&runs, &opts.out.join("runs"), opts.jobs, opts.threads)?;
+    let res = sweep::run_many(&runs, &opts.out.join("runs"), opts.jobs, opts.threads)?;
     let mut summaries: Vec<Option<Value>> = vec![None; jobs.len()];
     for (k, s) in order.into_iter().zip(res) {
         summaries[k] = Some(s);
@@ -150,12 +150,12 @@ pub fn reproduce(opts: &PaperOptions) -> anyhow::Result<PathBuf> {
         std::thread::available_parallelism().map_or(0, |n| n.get())
     );
     let path = opts.out.join("report.md");
-    crate::output::write_atomic(&path, |w| w.write_all(md.as_bytes()))?;
+    crate::output::files::write_atomic(&path, |w| w.write_all(md.as_bytes()))?;
     Ok(path)
 }
 
 fn rel(run_label: &str, file: &str) -> String {
-    format!("runs/{}/{file}", study::folder_name(run_label))
+    format!("runs/{}/{file}", sweep::folder_name(run_label))
 }
 
 fn f(v: &Value) -> f64 {
@@ -274,7 +274,7 @@ fn chamber_section(
          equilibrium pressure: for it the gauges read the gas mixture (air and products, \
          never water); it is the window mean of the mean gauge pressure once, over the \
          trailing 1 ms, the gauges' time means agree within 0.2 ((max - min)/mean) and \
-         the mean stays within 0.2 of its window mean (`crate::analysis::equilibrium`); the \
+         the mean stays within 0.2 of its window mean (`crate::measure::equilibrium`); the \
          run stops there, or at 5 ms with `settled: false` and the mean over the last \
          window.\n",
         a["particles"]
@@ -449,8 +449,8 @@ fn settled_at(s: &serde_json::Value) -> String {
 
 /// Links to the density and pressure scatter plots of a run that exist.
 fn snapshot_links(md: &mut String, label: &str, out: &Path, title: &str) {
-    let dir = out.join("runs").join(study::folder_name(label));
-    let Ok((_, rows)) = crate::figures::read_csv(&dir.join("snapshots.csv")) else {
+    let dir = out.join("runs").join(sweep::folder_name(label));
+    let Ok((_, rows)) = crate::output::figures::read_csv(&dir.join("snapshots.csv")) else {
         return;
     };
     let _ = writeln!(md, "\n{title}, particle snapshots:\n");

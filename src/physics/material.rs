@@ -1,7 +1,7 @@
 //! Materials: a name, an equation of state and optional explosive (burn) data.
 //! Built-in materials carry the paper's Tables 1 and 2 and REFERENCE.md section 1.
 
-use crate::eos::{Eos, IdealGas, Inert, Jwl, MieGruneisen, WaterPoly};
+use crate::physics::eos::{Eos, IdealGas, Inert, Jwl, MieGruneisen, WaterPoly};
 use serde::{Deserialize, Serialize};
 
 /// Programmed-burn data of an explosive (paper Table 1).

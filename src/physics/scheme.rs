@@ -2,9 +2,9 @@
 //! viscosity, eqs. (14)-(16), gathered per particle (each particle sums over its own
 //! neighbours, so the result is the same whatever the number of threads).
 
-use crate::kernel;
-use crate::neighbors::NeighbourList;
-use crate::particles::Particles;
+use crate::engine::neighbors::NeighbourList;
+use crate::engine::particles::Particles;
+use crate::physics::kernel;
 use crate::vector::{dot, Vector};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -235,7 +235,7 @@ pub enum PairKernel {
     Mean,
     /// `W_ij = W(r, max(h_i, h_j))`. Needed where a few particles are much bigger than
     /// their neighbours (the paper's heavy products particles among air, with
-    /// [`crate::smoothing::SmoothingParams::volume_floor`]): with the mean kernel a light
+    /// [`crate::engine::smoothing::SmoothingParams::volume_floor`]): with the mean kernel a light
     /// particle near the centre of a big one sees `V_big W(r, h_small)/2`, a volume
     /// weight `V_big/V_small` times too large; with the larger `h` every pair weight
     /// `V_j W_ij` stays below `V_j W(0, h_j)`, a bounded fraction of one.
@@ -262,7 +262,7 @@ pub fn pair_grad<const D: usize>(r: f64, ihi: f64, hi: f64, hj: f64, mode: PairK
     }
 }
 
-/// How unreacted explosive behaves before the front reaches it (see [`crate::detonation`]).
+/// How unreacted explosive behaves before the front reaches it (see [`crate::physics::detonation`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum UnburntModel {
@@ -275,7 +275,7 @@ pub enum UnburntModel {
     /// Programmed burn with a burn fraction (Wilkins' lighting time plus beta burn): the EOS
     /// pressure is scaled by `F = max(F_t, F_beta)`, `F_t = clamp((t - t_b) D/(2h) + 1/2)`
     /// spreading the burn over the kernel width centred on the front, and the compression
-    /// fraction [`crate::detonation::beta_fraction`]; the explosive moves freely.
+    /// fraction [`crate::physics::detonation::beta_fraction`]; the explosive moves freely.
     Ramp,
 }
 
@@ -442,7 +442,7 @@ fn rates_of<const D: usize>(
         let hj = p.h[j];
         let h_ij = 0.5 * (hi + hj);
         let r = r2.sqrt();
-        // symmetrised kernel gradient: grad_i W_ij = dx * g (see crate::neighbors)
+        // symmetrised kernel gradient: grad_i W_ij = dx * g (see crate::engine::neighbors)
         let g = pair_grad::<D>(r, ihi, hi, hj, prm.pair_kernel);
         let vj = &p.v[j];
         let mut vij = [0.0; D];
@@ -711,8 +711,8 @@ pub fn shepard_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList,
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::neighbors::Grid;
-    use crate::particles::Seed;
+    use crate::engine::neighbors::Grid;
+    use crate::engine::particles::Seed;
 
     /// On a uniform 2D lattice at rest with uniform pressure, the momentum rate of an interior
     /// particle vanishes by symmetry and the summation density equals the lattice density.

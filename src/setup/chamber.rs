@@ -7,9 +7,9 @@
 //! tensor grid whose cell edges fall on every interface) and, unless the case gives its
 //! own, the paper's four gauges (Table 3). Every key can be swept with `--set chamber.KEY=`.
 
-use crate::boundary::FaceKind;
-use crate::case::{Domain, Gauge, Layout, Region, Shape};
-use crate::detonation::Detonation;
+use crate::engine::boundary::FaceKind;
+use crate::physics::detonation::Detonation;
+use crate::setup::case::{Domain, Gauge, Layout, Region, Shape};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -135,7 +135,7 @@ impl ChamberSpec {
     /// Cell edges (m, from the origin to L): the paper's progression of `cells` cells with
     /// every interface moved to its nearest edge (the cells of each layer scaled to fill it).
     pub fn edges(&self) -> Vec<f64> {
-        crate::case::stretched_edges(
+        crate::setup::case::stretched_edges(
             0.0,
             self.first_cell(),
             self.factor,

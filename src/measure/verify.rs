@@ -1,10 +1,10 @@
 //! Comparison of a run with an exact solution named in the case's `[reference]` table:
 //! the exact Riemann solution (shock tubes) or the Sedov-Taylor similarity solution.
 
-use crate::analysis::riemann::{Primitive, RiemannProblem};
-use crate::analysis::sedov::Sedov;
-use crate::analysis::taylor::{EndCondition, TaylorWave};
-use crate::particles::Particles;
+use crate::engine::particles::Particles;
+use crate::exact::riemann::{Primitive, RiemannProblem};
+use crate::exact::sedov::Sedov;
+use crate::exact::taylor::{EndCondition, TaylorWave};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 

@@ -1,0 +1,12 @@
+//! Output: files written by a run and the figures drawn from them.
+//!
+//! Owns atomic file writing, CSV and ParaView (`.vtu` / `.pvd`) files ([`files`]), the
+//! plotting layer with its embedded font ([`plot`]) and the figures of a run folder
+//! ([`figures`]).
+//!
+//! May use: engine particle state (to write it) and [`crate::vector`]. Never setup, job or
+//! the command line; it prints nothing.
+
+pub mod figures;
+pub mod files;
+pub mod plot;
