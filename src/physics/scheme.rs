@@ -217,7 +217,66 @@ pub struct SchemeParams {
     pub gas_mask: u64,
 }
 
+/// An inconsistent combination of scheme options: the case key at fault and what was
+/// expected.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SchemeError {
+    pub key: &'static str,
+    pub message: String,
+}
+
 impl SchemeParams {
+    /// The consistency check of the options, run when a case is read: the viscosity
+    /// coefficients, what quasi-1D geometry supports, and the partners that the gas number
+    /// density needs.
+    pub fn check(&self, geometry: Geometry) -> Result<(), SchemeError> {
+        let err = |key: &'static str, message: String| Err(SchemeError { key, message });
+        if !(self.alpha >= 0.0 && self.beta >= 0.0 && self.eta > 0.0) {
+            return err("scheme", "expected alpha >= 0, beta >= 0, eta > 0".into());
+        }
+        if geometry != Geometry::Planar {
+            if self.density != DensityMode::Continuity {
+                return err(
+                    "scheme.density",
+                    "quasi-1D geometry needs the continuity density".into(),
+                );
+            }
+            if self.momentum == MomentumForm::Volume {
+                return err(
+                    "scheme.momentum",
+                    "quasi-1D geometry supports momentum = \"paper\" or \"symmetric\"".into(),
+                );
+            }
+        }
+        if self.density == DensityMode::GasNumber {
+            for (key, ok, want) in [
+                (
+                    "scheme.momentum",
+                    self.momentum == MomentumForm::Mixed,
+                    "mixed",
+                ),
+                (
+                    "scheme.continuity",
+                    self.continuity == ContinuityForm::Mixed,
+                    "mixed",
+                ),
+                (
+                    "scheme.energy",
+                    self.energy == EnergyForm::OwnPressure,
+                    "own_pressure",
+                ),
+            ] {
+                if !ok {
+                    return err(
+                        key,
+                        format!("density = \"gas_number\" needs {key} = \"{want}\" (its thermodynamic partner)"),
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Whether material `mat` is marked a gas in [`SchemeParams::gas_mask`].
     #[inline(always)]
     pub fn is_gas(&self, mat: u16) -> bool {

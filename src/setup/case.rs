@@ -562,18 +562,6 @@ impl CaseSource {
                     "with cylindrical or spherical geometry x is a radius: expected min >= 0",
                 ));
             }
-            if c.scheme.density != crate::physics::scheme::DensityMode::Continuity {
-                return Err(self.err(
-                    "scheme.density",
-                    "quasi-1D geometry needs the continuity density",
-                ));
-            }
-            if c.scheme.momentum == crate::physics::scheme::MomentumForm::Volume {
-                return Err(self.err(
-                    "scheme.momentum",
-                    "quasi-1D geometry supports momentum = \"paper\" or \"symmetric\"",
-                ));
-            }
         }
         vecd("domain.min", &c.domain.min)?;
         vecd("domain.max", &c.domain.max)?;
@@ -618,10 +606,9 @@ impl CaseSource {
                 format!("expected 0 < courant <= 1, got {}", t.courant),
             ));
         }
-        let s = &c.scheme;
-        if !(s.alpha >= 0.0 && s.beta >= 0.0 && s.eta > 0.0) {
-            return Err(self.err("scheme", "expected alpha >= 0, beta >= 0, eta > 0"));
-        }
+        c.scheme
+            .check(c.geometry)
+            .map_err(|e| self.err(e.key, e.message))?;
         let rf = &c.refine;
         if rf.split && !(rf.ratio == 0.0 || rf.ratio > 1.0) {
             return Err(self.err(
@@ -643,36 +630,6 @@ impl CaseSource {
                 "refine.split",
                 "particle splitting needs planar geometry (not quasi-1D)",
             ));
-        }
-        {
-            use crate::physics::scheme::{ContinuityForm, DensityMode, EnergyForm, MomentumForm};
-            let sc = &c.scheme;
-            if sc.density == DensityMode::GasNumber {
-                for (key, ok, want) in [
-                    (
-                        "scheme.momentum",
-                        sc.momentum == MomentumForm::Mixed,
-                        "mixed",
-                    ),
-                    (
-                        "scheme.continuity",
-                        sc.continuity == ContinuityForm::Mixed,
-                        "mixed",
-                    ),
-                    (
-                        "scheme.energy",
-                        sc.energy == EnergyForm::OwnPressure,
-                        "own_pressure",
-                    ),
-                ] {
-                    if !ok {
-                        return Err(self.err(
-                            key,
-                            format!("density = \"gas_number\" needs {key} = \"{want}\" (its thermodynamic partner)"),
-                        ));
-                    }
-                }
-            }
         }
         let sm = &c.smoothing;
         if !(sm.shrink > 0.0 && sm.shrink <= 1.0 && sm.grow >= 1.0 && sm.tolerance >= 0.0) {
