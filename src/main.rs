@@ -2,7 +2,8 @@
 
 use anyhow::{bail, Context};
 use blastsph::job::run::{self, RunOptions};
-use blastsph::setup::case::{CaseSource, BUILTIN};
+use blastsph::setup::builtin::BUILTIN;
+use blastsph::setup::case::CaseSource;
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 

@@ -4,7 +4,7 @@
 use crate::engine::integrate::{Simulation, Unphysical};
 use crate::measure::equilibrium;
 use crate::output::files;
-use crate::setup::case::Built;
+use crate::setup::build::Built;
 use crate::vector::Vector;
 use serde_json::json;
 use std::io::IsTerminal;
@@ -459,7 +459,7 @@ fn gas_pressure<const D: usize>(sim: &Simulation<D>, gas: &[bool]) -> (f64, f64)
 /// Real particles outside the domain box (a wall crossing also stops the run).
 fn escaped_particles<const D: usize>(
     sim: &Simulation<D>,
-    domain: &crate::setup::case::Domain,
+    domain: &crate::setup::schema::Domain,
 ) -> usize {
     let p = &sim.particles;
     (0..p.n_real)

@@ -9,7 +9,8 @@
 
 use crate::engine::boundary::FaceKind;
 use crate::physics::detonation::Detonation;
-use crate::setup::case::{Domain, Gauge, Layout, Region, Shape};
+use crate::setup::layout::stretched_edges;
+use crate::setup::schema::{Domain, Gauge, Layout, Region, Shape};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -135,7 +136,7 @@ impl ChamberSpec {
     /// Cell edges (m, from the origin to L): the paper's progression of `cells` cells with
     /// every interface moved to its nearest edge (the cells of each layer scaled to fill it).
     pub fn edges(&self) -> Vec<f64> {
-        crate::setup::case::stretched_edges(
+        stretched_edges(
             0.0,
             self.first_cell(),
             self.factor,

@@ -1,0 +1,315 @@
+//! From a validated [`Case`] to a [`Built`] simulation, one function per stage: the
+//! material table ([`CaseSource::materials`]), the particles of each region (layout,
+//! initial state, detonation times), the blast deposit, the boundary planes, the
+//! simulation, the snapshot times and the gauges.
+
+use crate::engine::boundary::Plane;
+use crate::engine::integrate::{Simulation, StepParams};
+use crate::engine::particles::{Particles, Seed};
+use crate::physics::detonation::{self, Detonation};
+use crate::physics::kernel;
+use crate::physics::material::Material;
+use crate::setup::case::CaseSource;
+use crate::setup::error::CaseError;
+use crate::setup::initial_state::deposit;
+use crate::setup::layout::{lattice_edges, stretched_edges};
+use crate::setup::schema::{face_axis, Case, Layout, Region, Time};
+use crate::vector::Vector;
+
+/// A built case: the simulation plus what the driver needs (outputs, gauges).
+pub struct Built<const D: usize> {
+    pub sim: Simulation<D>,
+    pub case: Case,
+    /// Name, position and, when the gauge is restricted, the mask over the simulation's
+    /// materials that it sees.
+    pub gauges: Vec<(String, Vector<D>, Option<Vec<bool>>)>,
+    /// Snapshot times, s, sorted, ending with `time.end`.
+    pub output_times: Vec<f64>,
+    pub domain_min: Vector<D>,
+    pub domain_max: Vector<D>,
+}
+
+impl CaseSource {
+    /// Builds the particles and the simulation for dimension `D` (must equal `case.dimension`).
+    pub fn build<const D: usize>(&self, case: &Case) -> Result<Built<D>, CaseError> {
+        assert_eq!(D, case.dimension);
+        let mats = self.materials(case)?;
+        let (real, fixed) = self.particles::<D>(case, &mats)?;
+        let particles = Particles::from_seeds(&real, &fixed);
+        let sim = simulation(case, particles, mats, planes::<D>(case));
+        let output_times = output_times(&case.time);
+        let gauges = gauges(case, &sim);
+        Ok(Built {
+            sim,
+            gauges,
+            output_times,
+            domain_min: arr::<D>(&case.domain.min),
+            domain_max: arr::<D>(&case.domain.max),
+            case: case.clone(),
+        })
+    }
+
+    /// The real and the fixed particles of all regions, in region order, with the blast
+    /// energy deposited on the real ones.
+    fn particles<const D: usize>(
+        &self,
+        case: &Case,
+        mats: &[Material],
+    ) -> Result<(Vec<Seed<D>>, Vec<Seed<D>>), CaseError> {
+        let equal_mass = equal_mass(case, mats, D);
+        let n0 = case.smoothing.target(D);
+        let mut real = Vec::new();
+        let mut fixed = Vec::new();
+        for (k, r) in case.regions.iter().enumerate() {
+            let seeds = self.region_particles::<D>(case, k, mats, equal_mass, n0)?;
+            if r.fixed {
+                fixed.extend(seeds);
+            } else {
+                real.extend(seeds);
+            }
+        }
+        if real.is_empty() {
+            return Err(self.err("regions", "the regions produced no particle"));
+        }
+        if let Some(b) = &case.blast {
+            deposit(&mut real, &arr::<D>(&b.center), b.energy, b.radius)
+                .map_err(|m| self.err("blast.radius", m))?;
+        }
+        Ok((real, fixed))
+    }
+
+    /// The particles of region `k`: one per cell of its layout whose centre is inside the
+    /// region and inside no earlier region; mass = rho x cell volume, `h` from eq. (20)
+    /// with `n0` neighbours unless given.
+    fn region_particles<const D: usize>(
+        &self,
+        case: &Case,
+        k: usize,
+        mats: &[Material],
+        equal_mass: Option<f64>,
+        n0: usize,
+    ) -> Result<Vec<Seed<D>>, CaseError> {
+        let r = &case.regions[k];
+        let mi = mat_index(mats, &r.material);
+        let mat = &mats[mi];
+        let rho = r.rho.or(mat.rho0).unwrap();
+        let e = self.region_energy(k, r, mat, rho)?;
+        let v = r.velocity.as_deref().map(arr::<D>).unwrap_or([0.0; D]);
+        let edges = self.cell_edges::<D>(case, k, rho, equal_mass)?;
+        let n: Vec<usize> = edges.iter().map(|e| e.len() - 1).collect();
+        let total: usize = n
+            .iter()
+            .try_fold(1usize, |a, &b| a.checked_mul(b))
+            .unwrap_or(usize::MAX);
+        if total > 50_000_000 {
+            return Err(self.err(
+                &format!("regions[{k}].spacing"),
+                format!("{total} lattice sites; expected at most 5e7"),
+            ));
+        }
+        let mut seeds = Vec::new();
+        for lin in 0..total {
+            let mut x = [0.0; D];
+            let mut cell = 1.0;
+            let mut rem = lin;
+            for a in 0..D {
+                let c = rem % n[a];
+                rem /= n[a];
+                x[a] = 0.5 * (edges[a][c] + edges[a][c + 1]);
+                cell *= edges[a][c + 1] - edges[a][c];
+            }
+            if !r.shape.contains(&x) || case.regions[..k].iter().any(|q| q.shape.contains(&x)) {
+                continue;
+            }
+            let m = rho * cell;
+            let h = r.h.unwrap_or_else(|| kernel::initial_h(D, n0, m, rho));
+            seeds.push(Seed {
+                x,
+                v,
+                m,
+                rho,
+                e,
+                h,
+                mat: mi as u16,
+                t_burn: burn_time(mat, r, &x),
+            });
+        }
+        Ok(seeds)
+    }
+
+    /// Per-axis cell edges of the layout of region `k` (of density `rho`) over its
+    /// bounding box.
+    fn cell_edges<const D: usize>(
+        &self,
+        case: &Case,
+        k: usize,
+        rho: f64,
+        equal_mass: Option<f64>,
+    ) -> Result<Vec<Vec<f64>>, CaseError> {
+        let r = &case.regions[k];
+        let (lo, hi) = r.shape.bounds();
+        match &r.layout {
+            Layout::Lattice => {
+                let spacing = r
+                    .spacing
+                    .or_else(|| equal_mass.map(|m| (m / rho).powf(1.0 / D as f64)))
+                    .or(case.particles.spacing)
+                    .unwrap();
+                lattice_edges(&lo[..D], &hi[..D], spacing).ok_or_else(|| {
+                    self.err(
+                        &format!("regions[{k}].spacing"),
+                        format!("spacing {spacing:e} m gives too many lattice sites (at most 5e7)"),
+                    )
+                })
+            }
+            Layout::Stretched {
+                origin,
+                spacing,
+                factor,
+                breaks,
+            } => (0..D)
+                .map(|a| {
+                    stretched_edges(origin[a], *spacing, *factor, breaks, lo[a], hi[a]).ok_or_else(
+                        || {
+                            self.err(
+                                &format!("regions[{k}].layout.spacing"),
+                                "the stretched layout needs more than 1e7 cells along an axis",
+                            )
+                        },
+                    )
+                })
+                .collect(),
+        }
+    }
+}
+
+/// Index of the material `name` in the table.
+fn mat_index(mats: &[Material], name: &str) -> usize {
+    mats.iter().position(|m| m.name == name).unwrap()
+}
+
+/// The particle mass for `particles.n` equal-mass particles, kg (m^(3-d) per unit length
+/// or area in 1D and 2D): the mass of the regions without their own spacing over `n`.
+fn equal_mass(case: &Case, mats: &[Material], d: usize) -> Option<f64> {
+    case.particles.n.map(|n| {
+        let total: f64 = case
+            .regions
+            .iter()
+            .filter(|r| r.spacing.is_none())
+            .map(|r| {
+                let rho = r.rho.or(mats[mat_index(mats, &r.material)].rho0).unwrap();
+                rho * r.shape.volume(d)
+            })
+            .sum();
+        total / n as f64
+    })
+}
+
+/// Burn time of a particle at `x` of region `r` (of material `mat`), s: never for an
+/// inert material, 0 for an instantaneous initiation (the default), else the programmed
+/// burn time from the initiation point.
+fn burn_time(mat: &Material, r: &Region, x: &[f64]) -> f64 {
+    match (&mat.explosive, &r.detonation) {
+        (None, _) => f64::INFINITY,
+        (Some(_), None | Some(Detonation::Instantaneous)) => 0.0,
+        (Some(ex), Some(Detonation::Programmed { point, velocity })) => {
+            detonation::burn_time(x, point, velocity.unwrap_or(ex.velocity))
+        }
+    }
+}
+
+/// A symmetry, wall or no-slip plane for each face named in `[domain.faces]`.
+fn planes<const D: usize>(case: &Case) -> Vec<Plane> {
+    let mut planes = Vec::new();
+    for (face, kind) in &case.domain.faces {
+        let (axis, upper) = face_axis(face, D).unwrap();
+        let pos = if upper {
+            case.domain.max[axis]
+        } else {
+            case.domain.min[axis]
+        };
+        planes.push(Plane {
+            axis,
+            pos,
+            upper,
+            kind: *kind,
+        });
+    }
+    planes
+}
+
+/// The simulation of the particles with the case's scheme, smoothing, time step,
+/// geometry and refinement.
+fn simulation<const D: usize>(
+    case: &Case,
+    particles: Particles<D>,
+    mats: Vec<Material>,
+    planes: Vec<Plane>,
+) -> Simulation<D> {
+    let stepping = StepParams {
+        courant: case.time.courant,
+        dt_max: case.time.dt_max,
+        density_change: case.time.density_change,
+        ..Default::default()
+    };
+    let mut sim = Simulation::new(
+        particles,
+        mats,
+        case.scheme,
+        case.smoothing,
+        stepping,
+        planes,
+    );
+    sim.set_geometry(case.geometry);
+    sim.refine = case.refine;
+    sim
+}
+
+/// Snapshot times, s: `output_times` before the end, every `output_every`, and the end,
+/// sorted, without duplicates.
+fn output_times(time: &Time) -> Vec<f64> {
+    // snapshot times after the end (e.g. after `--set time.end=`) are skipped
+    let mut output_times: Vec<f64> = time
+        .output_times
+        .iter()
+        .copied()
+        .filter(|&t| t < time.end)
+        .collect();
+    if time.output_every > 0.0 {
+        let mut t = time.output_every;
+        while t < time.end * (1.0 - 1e-12) {
+            output_times.push(t);
+            t += time.output_every;
+        }
+    }
+    output_times.push(time.end);
+    output_times.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    output_times.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * time.end);
+    output_times
+}
+
+/// Name, position and material mask of each gauge (no mask: it sees every material).
+fn gauges<const D: usize>(
+    case: &Case,
+    sim: &Simulation<D>,
+) -> Vec<(String, Vector<D>, Option<Vec<bool>>)> {
+    case.gauges
+        .iter()
+        .map(|g| {
+            let mask = (!g.materials.is_empty()).then(|| {
+                sim.materials
+                    .iter()
+                    .map(|m| g.materials.contains(&m.name))
+                    .collect()
+            });
+            (g.name.clone(), arr::<D>(&g.position), mask)
+        })
+        .collect()
+}
+
+/// The first `D` components of `v` as a vector.
+fn arr<const D: usize>(v: &[f64]) -> Vector<D> {
+    let mut a = [0.0; D];
+    a.copy_from_slice(&v[..D]);
+    a
+}

@@ -1,0 +1,122 @@
+//! A `[chamber]` case end to end: generated layers, its keys' checks, the generated
+//! gauges, the settling test's default and the refined charge.
+
+use super::src;
+use crate::measure::equilibrium::Reads;
+use crate::setup::build::Built;
+use crate::setup::case::CaseSource;
+use crate::setup::schema::Case;
+
+fn chamber() -> CaseSource {
+    CaseSource::resolve("chamber-contact").unwrap()
+}
+
+fn index(b: &Built<2>, name: &str) -> usize {
+    b.sim.materials.iter().position(|m| m.name == name).unwrap()
+}
+
+#[test]
+fn chamber_case_generates_exact_layers() {
+    let s = chamber();
+    for w in [0.4, 1.0, 1.8] {
+        let c = s.parse(&[format!("chamber.water={w}")]).unwrap();
+        let b = s.build::<2>(&c).unwrap();
+        assert_eq!(b.sim.particles.n_real, 100 * 100);
+        let m = b.sim.mass_by_material();
+        let names: Vec<&str> = b.sim.materials.iter().map(|m| m.name.as_str()).collect();
+        let mass = |n: &str| m[names.iter().position(|&x| x == n).unwrap()];
+        let (a, edge) = (0.025, 0.025 * (1.0 + w));
+        assert!((mass("tnt") - 1630.0 * a * a).abs() < 1e-12);
+        let water = 1000.0 * (edge * edge - a * a);
+        assert!((mass("water") - water).abs() < 1e-12 * water.max(1.0));
+        // the gas fills the rest of the 0.5 m x 0.5 m quarter at 1 kg/m^3
+        assert!((mass("air") - (0.25 - edge * edge)).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn chamber_case_checks_its_keys() {
+    let s = chamber();
+    // [chamber] with explicit regions, a shield beyond the wall, a comma in a gauge name
+    let e = s.parse(&["chamber.water=30".into()]).unwrap_err();
+    assert_eq!(e.key, "chamber.water", "{e}");
+    let text = format!(
+        "{}\n[[gauges]]\nname = \"a, b\"\nposition = [0.0, 0.1]\n",
+        s.text
+    );
+    let e = src(&text).parse(&[]).unwrap_err();
+    assert_eq!(e.key, "gauges[0].name", "{e}");
+    let text = format!(
+        "{}\n[[gauges]]\nname = \"a\"\nposition = [0.0, 0.1]\nmaterials = [\"aire\"]\n",
+        s.text
+    );
+    let e = src(&text).parse(&[]).unwrap_err();
+    assert_eq!(e.key, "gauges[0].materials", "{e}");
+    assert!(e.to_string().contains("aire"), "{e}");
+    let e = s.parse(&["chamber.charge_refine=0".into()]).unwrap_err();
+    assert_eq!(e.key, "chamber.charge_refine", "{e}");
+    let text = format!(
+        "{}\n[[regions]]\nmaterial = \"air\"\nshape = {{ type = \"box\", min = [0.0, 0.0], max = [0.1, 0.1] }}\n",
+        s.text
+    );
+    let e = src(&text).parse(&[]).unwrap_err();
+    assert_eq!(e.key, "chamber", "{e}");
+}
+
+#[test]
+fn chamber_gauges_see_the_gas_and_optionally_the_products() {
+    // the generated gauges see the chamber gas only (with gauge_products also the
+    // products, never the water)
+    let s = chamber();
+    let b = s.build::<2>(&s.parse(&[]).unwrap()).unwrap();
+    let (air, tnt) = (index(&b, "air"), index(&b, "tnt"));
+    for (_, _, mask) in &b.gauges {
+        let mask = mask.as_ref().unwrap();
+        assert!(mask[air] && mask.iter().filter(|&&x| x).count() == 1);
+    }
+    let with = s.parse(&["chamber.gauge_products=true".into()]).unwrap();
+    let b = s.build::<2>(&with).unwrap();
+    for (_, _, mask) in &b.gauges {
+        let mask = mask.as_ref().unwrap();
+        assert!(mask[air] && mask[tnt] && mask.iter().filter(|&&x| x).count() == 2);
+    }
+}
+
+#[test]
+fn chamber_settling_reads_the_gas_unless_told_otherwise() {
+    // what the settling test reads: the gas mixture unless told otherwise
+    let s = chamber();
+    let eq = |c: &Case| c.equilibrium.unwrap().reads;
+    assert_eq!(eq(&s.parse(&[]).unwrap()), Reads::Gas);
+    let g = s.parse(&["equilibrium.reads=gauges".into()]).unwrap();
+    assert_eq!(eq(&g), Reads::Gauges);
+    let e = s.parse(&["equilibrium.reads=air".into()]).unwrap_err();
+    assert_eq!(e.key, "equilibrium.reads", "{e}");
+    assert!(e.to_string().contains("gauges"), "{e}");
+}
+
+#[test]
+fn refined_charge_keeps_its_mass() {
+    // refined charge: k x k particles per cell, the same TNT mass
+    let s = chamber();
+    let c = s.parse(&["chamber.charge_refine=3".into()]).unwrap();
+    let b = s.build::<2>(&c).unwrap();
+    let tnt = index(&b, "tnt");
+    let n_tnt = (0..b.sim.particles.n_real)
+        .filter(|&i| b.sim.particles.mat[i] as usize == tnt)
+        .count();
+    let n_cells = crate::setup::chamber::ChamberSpec::default()
+        .edges()
+        .iter()
+        .filter(|&&x| x > 0.0 && x <= 0.025 + 1e-12)
+        .count();
+    // a square number of particles, about 3 per cell along each axis
+    let side = (n_tnt as f64).sqrt().round() as usize;
+    assert_eq!(side * side, n_tnt);
+    assert!(
+        side.abs_diff(3 * n_cells) <= 1,
+        "{n_tnt} vs {n_cells} cells"
+    );
+    let m = b.sim.mass_by_material()[tnt];
+    assert!((m - 1630.0 * 0.025 * 0.025).abs() < 1e-12);
+}

@@ -1,0 +1,483 @@
+//! Validation of a parsed case, one function per table, in the order the errors are
+//! reported (the first failing check is the error): dimension, `[equilibrium]`, geometry,
+//! `[domain]`, `[time]`, `[scheme]` (its own [`SchemeParams::check`]), `[refine]`,
+//! `[smoothing]`, `[particles]`, `[materials]`, `[[regions]]`, `[blast]`, `[[gauges]]`.
+//! Also the `[chamber]` table: checked and expanded into the domain, regions and gauges
+//! before the rest is validated.
+//!
+//! [`SchemeParams::check`]: crate::physics::scheme::SchemeParams::check
+
+use crate::physics::detonation::Detonation;
+use crate::physics::material::Material;
+use crate::physics::scheme::Geometry;
+use crate::setup::case::CaseSource;
+use crate::setup::error::CaseError;
+use crate::setup::schema::{face_axis, face_names, Case, Layout, Region, Shape};
+
+/// The names of the materials, for an "unknown material" message.
+fn known(mats: &[Material]) -> String {
+    mats.iter()
+        .map(|m| m.name.as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+impl CaseSource {
+    /// Fills in the domain, regions and gauges of a `[chamber]` case.
+    pub(super) fn expand_chamber(&self, c: &mut Case) -> Result<(), CaseError> {
+        let Some(spec) = &c.chamber else {
+            return Ok(());
+        };
+        spec.check().map_err(|(k, m)| self.err(k, m))?;
+        if c.dimension != 2 {
+            return Err(self.err(
+                "dimension",
+                "a [chamber] case is 2D: expected dimension = 2",
+            ));
+        }
+        if !c.regions.is_empty() || !c.domain.min.is_empty() || !c.domain.max.is_empty() {
+            return Err(self.err(
+                "chamber",
+                "[chamber] generates the domain and the regions: remove [domain] and [[regions]] \
+                 (or [chamber])",
+            ));
+        }
+        let ex = spec.expand();
+        c.domain = ex.domain;
+        c.regions = ex.regions;
+        if c.gauges.is_empty() {
+            c.gauges = ex.gauges;
+        }
+        Ok(())
+    }
+
+    /// Checks the whole case; the error is the first failing check.
+    pub(super) fn validate(&self, c: &Case) -> Result<(), CaseError> {
+        let d = c.dimension;
+        if !(1..=3).contains(&d) {
+            return Err(self.err("dimension", format!("expected 1, 2 or 3, got {d}")));
+        }
+        if let Some(s) = &c.equilibrium {
+            s.check().map_err(|(k, m)| self.err(k, m))?;
+        }
+        self.check_geometry(c)?;
+        self.check_domain(c)?;
+        self.check_time(c)?;
+        c.scheme
+            .check(c.geometry)
+            .map_err(|e| self.err(e.key, e.message))?;
+        self.check_refine(c)?;
+        self.check_smoothing(c)?;
+        self.check_particles(c)?;
+        let mats = self.materials(c)?;
+        if c.regions.is_empty() {
+            return Err(self.err("regions", "expected at least one [[regions]] table"));
+        }
+        for (k, r) in c.regions.iter().enumerate() {
+            self.check_region(c, k, r, &mats)?;
+        }
+        self.check_blast(c)?;
+        self.check_gauges(c, &mats)
+    }
+
+    /// A vector of `d` finite components.
+    fn check_vector(&self, d: usize, key: &str, v: &[f64]) -> Result<(), CaseError> {
+        if v.len() != d {
+            return Err(self.err(
+                key,
+                format!("expected {d} components (dimension {d}), got {}", v.len()),
+            ));
+        }
+        if v.iter().any(|a| !a.is_finite()) {
+            return Err(self.err(key, "expected finite numbers"));
+        }
+        Ok(())
+    }
+
+    /// `geometry`: cylindrical and spherical symmetry are 1D, with x a radius.
+    fn check_geometry(&self, c: &Case) -> Result<(), CaseError> {
+        if c.geometry != Geometry::Planar {
+            if c.dimension != 1 {
+                return Err(self.err(
+                    "geometry",
+                    "cylindrical and spherical symmetry are quasi-1D: expected dimension = 1",
+                ));
+            }
+            if c.domain.min.first().is_some_and(|&m| m < 0.0) {
+                return Err(self.err(
+                    "domain.min",
+                    "with cylindrical or spherical geometry x is a radius: expected min >= 0",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `[domain]`: the box and the names of its faces.
+    fn check_domain(&self, c: &Case) -> Result<(), CaseError> {
+        let d = c.dimension;
+        self.check_vector(d, "domain.min", &c.domain.min)?;
+        self.check_vector(d, "domain.max", &c.domain.max)?;
+        for k in 0..d {
+            if c.domain.max[k] <= c.domain.min[k] {
+                return Err(self.err("domain.max", "expected max > min on every axis"));
+            }
+        }
+        for (face, _) in c.domain.faces.iter() {
+            if face_axis(face, d).is_none() {
+                return Err(self.err(
+                    "domain.faces",
+                    format!(
+                        "unknown face `{face}`, expected one of {}",
+                        face_names(d).join(", ")
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `[time]`.
+    fn check_time(&self, c: &Case) -> Result<(), CaseError> {
+        let t = &c.time;
+        if !(t.end > 0.0 && t.end.is_finite()) {
+            return Err(self.err(
+                "time.end",
+                format!("expected a positive end time in s, got {}", t.end),
+            ));
+        }
+        if !(t.density_change >= 0.0 && t.density_change < 1.0) {
+            return Err(self.err(
+                "time.density_change",
+                format!("expected a fraction in [0, 1), got {}", t.density_change),
+            ));
+        }
+        if t.output_times.iter().any(|&x| !(x >= 0.0 && x.is_finite())) {
+            return Err(self.err("time.output_times", "expected times >= 0 in s"));
+        }
+        if !(t.output_every >= 0.0) {
+            return Err(self.err("time.output_every", "expected a non-negative interval in s"));
+        }
+        if !(t.courant > 0.0 && t.courant <= 1.0) {
+            return Err(self.err(
+                "time.courant",
+                format!("expected 0 < courant <= 1, got {}", t.courant),
+            ));
+        }
+        Ok(())
+    }
+
+    /// `[refine]` (checked only when splitting is on).
+    fn check_refine(&self, c: &Case) -> Result<(), CaseError> {
+        let rf = &c.refine;
+        if rf.split && !(rf.ratio == 0.0 || rf.ratio > 1.0) {
+            return Err(self.err(
+                "refine.ratio",
+                format!(
+                    "expected a split ratio > 1 (or 0 for 2^d + 1), got {}",
+                    rf.ratio
+                ),
+            ));
+        }
+        if rf.split && !(rf.max_growth >= 1.0) {
+            return Err(self.err(
+                "refine.max_growth",
+                format!("expected a growth bound >= 1, got {}", rf.max_growth),
+            ));
+        }
+        if rf.split && c.geometry != Geometry::Planar {
+            return Err(self.err(
+                "refine.split",
+                "particle splitting needs planar geometry (not quasi-1D)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// `[smoothing]`.
+    fn check_smoothing(&self, c: &Case) -> Result<(), CaseError> {
+        let sm = &c.smoothing;
+        if !(sm.shrink > 0.0 && sm.shrink <= 1.0 && sm.grow >= 1.0 && sm.tolerance >= 0.0) {
+            return Err(self.err(
+                "smoothing",
+                "expected 0 < shrink <= 1 <= grow and tolerance >= 0",
+            ));
+        }
+        Ok(())
+    }
+
+    /// `[particles]`: `n` or `spacing`, not both.
+    fn check_particles(&self, c: &Case) -> Result<(), CaseError> {
+        match (c.particles.n, c.particles.spacing) {
+            (Some(_), Some(_)) => {
+                return Err(self.err("particles", "give either `n` or `spacing`, not both"));
+            }
+            (Some(0), _) => {
+                return Err(self.err("particles.n", "expected a positive particle count"))
+            }
+            (_, Some(sp)) if !(sp > 0.0) => {
+                return Err(self.err(
+                    "particles.spacing",
+                    format!("expected a positive spacing in m, got {sp}"),
+                ));
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// Region `k` of `[[regions]]`: material, shape, initial state, layout, initiation,
+    /// smoothing length, and that its spacing and density can be found.
+    fn check_region(
+        &self,
+        c: &Case,
+        k: usize,
+        r: &Region,
+        mats: &[Material],
+    ) -> Result<(), CaseError> {
+        let key = |f: &str| format!("regions[{k}].{f}");
+        if !mats.iter().any(|m| m.name == r.material) {
+            return Err(self.err(
+                &key("material"),
+                format!("unknown material `{}`; known: {}", r.material, known(mats)),
+            ));
+        }
+        self.check_shape(c, k, r)?;
+        self.check_state(c.dimension, k, r)?;
+        self.check_layout(c.dimension, k, r)?;
+        if let Some(Detonation::Programmed { point, velocity }) = &r.detonation {
+            self.check_vector(c.dimension, &key("detonation.point"), point)?;
+            if let Some(v) = velocity {
+                if !(*v > 0.0 && v.is_finite()) {
+                    return Err(self.err(
+                        &key("detonation.velocity"),
+                        format!("expected a positive velocity in m/s, got {v}"),
+                    ));
+                }
+            }
+        }
+        if let Some(h) = r.h {
+            if !(h > 0.0 && h.is_finite()) {
+                return Err(self.err(
+                    &key("h"),
+                    format!("expected a positive smoothing length in m, got {h}"),
+                ));
+            }
+        }
+        if matches!(r.layout, Layout::Lattice)
+            && r.spacing.is_none()
+            && c.particles.n.is_none()
+            && c.particles.spacing.is_none()
+        {
+            return Err(self.err(
+                &key("spacing"),
+                "no spacing: give `spacing` here, or particles.n / particles.spacing",
+            ));
+        }
+        let mat = mats.iter().find(|m| m.name == r.material).unwrap();
+        if r.rho.is_none() && mat.rho0.is_none() {
+            return Err(self.err(
+                &key("rho"),
+                format!(
+                    "material `{}` has no reference density; give `rho`",
+                    mat.name
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The shape of region `k`: its vectors, its sizes, and that it lies in the domain.
+    fn check_shape(&self, c: &Case, k: usize, r: &Region) -> Result<(), CaseError> {
+        let d = c.dimension;
+        let key = |f: &str| format!("regions[{k}].{f}");
+        for (n, v) in r.shape.vectors() {
+            self.check_vector(d, &key(&format!("shape.{n}")), v)?;
+        }
+        match &r.shape {
+            Shape::Box { min, max } => {
+                if min.iter().zip(max).any(|(a, b)| b <= a) {
+                    return Err(self.err(&key("shape.max"), "expected max > min on every axis"));
+                }
+            }
+            Shape::Sphere { radius, .. } => {
+                if !(*radius > 0.0) {
+                    return Err(self.err(&key("shape.radius"), "expected a positive radius in m"));
+                }
+            }
+            Shape::Shell { inner, outer, .. } => {
+                if !(*inner >= 0.0 && outer > inner) {
+                    return Err(self.err(&key("shape.outer"), "expected 0 <= inner < outer (m)"));
+                }
+            }
+        }
+        let (lo, hi) = r.shape.bounds();
+        let tol = 1e-9
+            * (0..d)
+                .map(|a| c.domain.max[a] - c.domain.min[a])
+                .fold(0.0, f64::max);
+        for a in 0..d {
+            if lo[a] < c.domain.min[a] - tol || hi[a] > c.domain.max[a] + tol {
+                return Err(self.err(
+                    &key("shape"),
+                    format!("region `{}` lies outside the domain on axis {a}", r.name),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The initial state of region `k`: density, `p` or `e`, velocity.
+    fn check_state(&self, d: usize, k: usize, r: &Region) -> Result<(), CaseError> {
+        let key = |f: &str| format!("regions[{k}].{f}");
+        if let Some(rho) = r.rho {
+            if !(rho > 0.0 && rho.is_finite()) {
+                return Err(self.err(
+                    &key("rho"),
+                    format!("expected a positive density in kg/m^3, got {rho}"),
+                ));
+            }
+        }
+        if r.p.is_some() && r.e.is_some() {
+            return Err(self.err(&key("p"), "give either `p` or `e`, not both"));
+        }
+        if let Some(e) = r.e {
+            if !(e >= 0.0 && e.is_finite()) {
+                return Err(self.err(
+                    &key("e"),
+                    format!("expected a non-negative energy in J/kg, got {e}"),
+                ));
+            }
+        }
+        if let Some(v) = &r.velocity {
+            self.check_vector(d, &key("velocity"), v)?;
+        }
+        Ok(())
+    }
+
+    /// The layout of region `k`: its own spacing and a stretched grid's keys.
+    fn check_layout(&self, d: usize, k: usize, r: &Region) -> Result<(), CaseError> {
+        let key = |f: &str| format!("regions[{k}].{f}");
+        if let Some(sp) = r.spacing {
+            if !(sp > 0.0 && sp.is_finite()) {
+                return Err(self.err(
+                    &key("spacing"),
+                    format!("expected a positive spacing in m, got {sp}"),
+                ));
+            }
+        }
+        if let Layout::Stretched {
+            origin,
+            spacing,
+            factor,
+            breaks,
+        } = &r.layout
+        {
+            if breaks.iter().any(|b| !b.is_finite()) {
+                return Err(self.err(&key("layout.breaks"), "expected finite numbers (m)"));
+            }
+            self.check_vector(d, &key("layout.origin"), origin)?;
+            if !(*spacing > 0.0 && spacing.is_finite()) {
+                return Err(self.err(
+                    &key("layout.spacing"),
+                    format!("expected a positive spacing in m, got {spacing}"),
+                ));
+            }
+            if !(*factor >= 1.0 && *factor <= 2.0) {
+                return Err(self.err(
+                    &key("layout.factor"),
+                    format!("expected a growth factor in [1, 2], got {factor}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `[blast]`.
+    fn check_blast(&self, c: &Case) -> Result<(), CaseError> {
+        if let Some(b) = &c.blast {
+            self.check_vector(c.dimension, "blast.center", &b.center)?;
+            if !(b.energy >= 0.0 && b.radius > 0.0) {
+                return Err(self.err("blast", "expected energy >= 0 (J) and radius > 0 (m)"));
+            }
+        }
+        Ok(())
+    }
+
+    /// `[[gauges]]`: position, a name that can head a CSV column, known materials.
+    fn check_gauges(&self, c: &Case, mats: &[Material]) -> Result<(), CaseError> {
+        for (k, g) in c.gauges.iter().enumerate() {
+            self.check_vector(c.dimension, &format!("gauges[{k}].position"), &g.position)?;
+            if g.name.is_empty() || g.name.contains([',', '"', '\n']) {
+                return Err(self.err(
+                    &format!("gauges[{k}].name"),
+                    format!(
+                        "expected a non-empty name without commas or quotes (it heads a CSV column), got {:?}",
+                        g.name
+                    ),
+                ));
+            }
+            if let Some(bad) = g
+                .materials
+                .iter()
+                .find(|n| !mats.iter().any(|m| &m.name == *n))
+            {
+                return Err(self.err(
+                    &format!("gauges[{k}].materials"),
+                    format!("unknown material `{bad}`; known: {}", known(mats)),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::setup::case::CaseSource;
+    use crate::setup::tests::src;
+
+    #[test]
+    fn bad_refine_keys_are_rejected_by_name() {
+        let s = CaseSource::resolve("chamber-air").unwrap();
+        let e = s
+            .parse(&["refine.split=true".into(), "refine.ratio=0.5".into()])
+            .unwrap_err();
+        assert_eq!(e.key, "refine.ratio", "{e}");
+        let e = s
+            .parse(&["refine.split=true".into(), "refine.max_growth=0.5".into()])
+            .unwrap_err();
+        assert_eq!(e.key, "refine.max_growth", "{e}");
+        let e = s.parse(&["refine.splitt=true".into()]).unwrap_err();
+        assert!(e.message.contains("splitt"), "{e}");
+        assert!(s.parse(&["refine.split=true".into()]).is_ok());
+    }
+
+    #[test]
+    fn gas_number_density_needs_its_partner_forms() {
+        let s = CaseSource::resolve("chamber-air").unwrap();
+        assert!(s.parse(&["scheme.density=gas_number".into()]).is_ok());
+        let e = s
+            .parse(&[
+                "scheme.density=gas_number".into(),
+                "scheme.momentum=paper".into(),
+            ])
+            .unwrap_err();
+        assert_eq!(e.key, "scheme.momentum", "{e}");
+        let e = s
+            .parse(&[
+                "scheme.density=gas_number".into(),
+                "scheme.energy=paper".into(),
+            ])
+            .unwrap_err();
+        assert_eq!(e.key, "scheme.energy", "{e}");
+    }
+
+    #[test]
+    fn region_outside_domain_is_rejected() {
+        let base = CaseSource::resolve("sod").unwrap().text;
+        let bad = base.replacen("max = [0.5]", "max = [1.5]", 1);
+        let e = src(&bad).parse(&[]).unwrap_err();
+        assert!(e.key.starts_with("regions[0].shape"), "{e}");
+    }
+}
