@@ -188,8 +188,8 @@ fn mat_index(mats: &[Material], name: &str) -> usize {
     mats.iter().position(|m| m.name == name).unwrap()
 }
 
-/// The particle mass for `particles.n` equal-mass particles, kg (m^(3-d) per unit length
-/// or area in 1D and 2D): the mass of the regions without their own spacing over `n`.
+/// The particle mass for `particles.n` equal-mass particles, kg (kg/m^(3-d) in 1D and
+/// 2D): the mass of the regions without their own spacing over `n`.
 fn equal_mass(case: &Case, mats: &[Material], d: usize) -> Option<f64> {
     case.particles.n.map(|n| {
         let total: f64 = case
