@@ -17,7 +17,7 @@
 //! [`crate::engine::smoothing::SmoothingParams::volume_floor`] and [`crate::physics::scheme::PairKernel::MaxH`],
 //! which let a heavy particle's volume grow in the first place.
 
-use crate::engine::boundary::{FaceKind, Plane};
+use crate::engine::boundary::Plane;
 use crate::engine::neighbors::NeighbourList;
 use crate::engine::particles::{Particles, Seed};
 use serde::{Deserialize, Serialize};
@@ -119,12 +119,7 @@ pub fn split<const D: usize>(
         let mut c = p.x[i];
         for pl in planes {
             let k = pl.axis;
-            let depth = 2.0 * q
-                + if pl.kind == FaceKind::Wall {
-                    wall_margin
-                } else {
-                    0.0
-                };
+            let depth = 2.0 * q + pl.kind.keep_clear(wall_margin);
             if pl.depth(c[k]) < depth {
                 c[k] = if pl.upper {
                     pl.pos - depth
@@ -195,6 +190,7 @@ pub fn split<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::engine::boundary::FaceKind;
 
     fn seed(x: [f64; 2], m: f64, rho: f64) -> Seed<2> {
         Seed {

@@ -20,6 +20,12 @@ impl Default for IdealGas {
 }
 
 impl EquationOfState for IdealGas {
+    /// A gas: an ideal gas (air).
+    #[inline]
+    fn is_gas(&self) -> bool {
+        true
+    }
+
     /// Eq. (3): p = (gamma - 1) rho e.
     #[inline]
     fn pressure(&self, rho: f64, e: f64) -> f64 {

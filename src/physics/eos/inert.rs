@@ -12,6 +12,18 @@ use crate::physics::eos::EquationOfState;
 pub struct Inert {}
 
 impl EquationOfState for Inert {
+    /// Not a gas: unreacted explosive, a solid.
+    #[inline]
+    fn is_gas(&self) -> bool {
+        false
+    }
+
+    /// Inert by design: p = 0 and c = 0 (REFERENCE.md 1).
+    #[inline]
+    fn is_inert(&self) -> bool {
+        true
+    }
+
     /// p = 0 (REFERENCE.md 1).
     #[inline]
     fn pressure(&self, _rho: f64, _e: f64) -> f64 {

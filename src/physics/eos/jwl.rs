@@ -43,6 +43,12 @@ impl Default for Jwl {
 }
 
 impl EquationOfState for Jwl {
+    /// A gas: detonation products.
+    #[inline]
+    fn is_gas(&self) -> bool {
+        true
+    }
+
     /// Eq. (2): p = A(1 - w eta/R1) e^(-R1/eta) + B(1 - w eta/R2) e^(-R2/eta) + w rho e.
     #[inline]
     fn pressure(&self, rho: f64, e: f64) -> f64 {

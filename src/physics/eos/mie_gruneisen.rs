@@ -70,6 +70,12 @@ impl MieGruneisen {
 }
 
 impl EquationOfState for MieGruneisen {
+    /// Not a gas: a liquid.
+    #[inline]
+    fn is_gas(&self) -> bool {
+        false
+    }
+
     /// Eq. (5) for mu > 0, eq. (6) for mu <= 0, with E = rho0 e.
     #[inline]
     fn pressure(&self, rho: f64, e: f64) -> f64 {

@@ -15,7 +15,7 @@
 //! | unreacted explosive        | [`Inert`], p = 0      | `inert.rs`         |
 //!
 //! Every model implements [`EquationOfState`]; the case-file registry is the enum
-//! [`Eos`], which dispatches statically with a `match`.
+//! [`Eos`], generated with its static `match` dispatch from one entry per model.
 //!
 //! # Case files
 //!
@@ -30,96 +30,124 @@
 //!
 //! # Adding a new EOS
 //!
-//! 1. one new file `src/eos/<name>.rs` with a struct implementing [`EquationOfState`]
-//!    (with the same derives/serde attributes as the others and a `Default` holding
-//!    the reference values), declared here with `mod <name>; pub use <name>::<Struct>;`;
-//! 2. one new variant of [`Eos`] (its serde tag is the snake-case variant name);
-//! 3. one new match arm in each of [`EquationOfState::pressure`] and
-//!    [`EquationOfState::sound_speed_sq`] for [`Eos`] (and its tag in [`Eos::name`]).
+//! 1. one new file `src/physics/eos/<name>.rs` with a struct implementing
+//!    [`EquationOfState`] (all of its methods: the pressure, the sound speed and whether
+//!    it is a gas), with the same derives/serde attributes as the others
+//!    (`#[serde(default, deny_unknown_fields)]`) and a `Default` holding the reference
+//!    values;
+//! 2. one entry `<Struct> in <name>` (with its doc line) in the `registry!` list below:
+//!    it declares the module, re-exports the struct, and generates the [`Eos`] variant
+//!    (its case-file tag is `<name>`, the snake-case struct name), the `From` impl, the
+//!    dispatch of every [`EquationOfState`] method, [`Eos::name`] and [`Eos::defaults`];
+//! 3. if it is a built-in material, its entry in `crate::physics::material::builtin`.
 
-mod ideal_gas;
-mod inert;
-mod jwl;
-mod mie_gruneisen;
-mod water_poly;
-
-pub use ideal_gas::IdealGas;
-pub use inert::Inert;
-pub use jwl::Jwl;
-pub use mie_gruneisen::MieGruneisen;
-pub use water_poly::WaterPoly;
-
-/// A material's equation of state p(rho, e).
+/// A material's equation of state p(rho, e), and what the engine asks of the model.
 pub trait EquationOfState {
     /// Pressure p(rho, e) in Pa; rho in kg/m^3, e specific internal energy J/kg.
     fn pressure(&self, rho: f64, e: f64) -> f64;
     /// Squared sound speed c^2 = (dp/drho)_e + p/rho^2 (dp/de)_rho, m^2/s^2, analytic, NOT clamped.
     fn sound_speed_sq(&self, rho: f64, e: f64) -> f64;
+    /// Whether the model is a gas (an ideal gas, detonation products): the materials whose
+    /// pressure makes a chamber's equilibrium gas pressure, that take the gas number
+    /// density and the volume floor on `h`, and that may split.
+    fn is_gas(&self) -> bool;
+    /// Whether the model is inert by design (p = 0, c = 0): its floored sound speed is not
+    /// counted as a clamp.
+    fn is_inert(&self) -> bool {
+        false
+    }
 }
 
-/// The EOS registry used by case files: an internally tagged enum, `type = "<name>"`.
-///
-/// Each inner struct carries `#[serde(default, deny_unknown_fields)]`, so a table
-/// gives only the coefficients it changes and a misspelt key is an error (tested
-/// below through the `toml` crate; serde strips the `type` tag before the inner
-/// struct sees the remaining keys, so `deny_unknown_fields` does fire).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case")]
-pub enum Eos {
+/// Generates the registry from one entry per model, `Struct in module`: the module
+/// declaration and re-export, the enum [`Eos`], the `From` impls and the dispatch.
+macro_rules! registry {
+    ($($(#[$doc:meta])* $model:ident in $file:ident),* $(,)?) => {
+        $(
+            mod $file;
+            pub use $file::$model;
+        )*
+
+        /// The EOS registry used by case files: an internally tagged enum,
+        /// `type = "<name>"`.
+        ///
+        /// Each inner struct carries `#[serde(default, deny_unknown_fields)]`, so a table
+        /// gives only the coefficients it changes and a misspelt key is an error (tested
+        /// below through the `toml` crate; serde strips the `type` tag before the inner
+        /// struct sees the remaining keys, so `deny_unknown_fields` does fire).
+        #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+        #[serde(tag = "type", rename_all = "snake_case")]
+        pub enum Eos {
+            $($(#[$doc])* $model($model),)*
+        }
+
+        impl EquationOfState for Eos {
+            #[inline]
+            fn pressure(&self, rho: f64, e: f64) -> f64 {
+                match self {
+                    $(Eos::$model(m) => m.pressure(rho, e),)*
+                }
+            }
+
+            #[inline]
+            fn sound_speed_sq(&self, rho: f64, e: f64) -> f64 {
+                match self {
+                    $(Eos::$model(m) => m.sound_speed_sq(rho, e),)*
+                }
+            }
+
+            #[inline]
+            fn is_gas(&self) -> bool {
+                match self {
+                    $(Eos::$model(m) => m.is_gas(),)*
+                }
+            }
+
+            #[inline]
+            fn is_inert(&self) -> bool {
+                match self {
+                    $(Eos::$model(m) => m.is_inert(),)*
+                }
+            }
+        }
+
+        impl Eos {
+            /// The model's name, identical to its `type` tag in case files (the file name).
+            pub fn name(&self) -> &'static str {
+                match self {
+                    $(Eos::$model(_) => stringify!($file),)*
+                }
+            }
+
+            /// Every model with its default (reference) coefficients, in registry order.
+            pub fn defaults() -> Vec<Eos> {
+                vec![$(Eos::$model($model::default()),)*]
+            }
+        }
+
+        $(
+            impl From<$model> for Eos {
+                fn from(m: $model) -> Self {
+                    Eos::$model(m)
+                }
+            }
+        )*
+    };
+}
+
+registry! {
     /// Air, eq. (3).
-    IdealGas(IdealGas),
+    IdealGas in ideal_gas,
     /// TNT detonation products, eq. (2).
-    Jwl(Jwl),
+    Jwl in jwl,
     /// Water, polynomial form of Chisum & Shin, eqs. (7)/(8).
-    WaterPoly(WaterPoly),
+    WaterPoly in water_poly,
     /// Water, Mie-Grueneisen with Steinberg's Hugoniot, eqs. (5)/(6).
-    MieGruneisen(MieGruneisen),
+    MieGruneisen in mie_gruneisen,
     /// Unreacted explosive, p = 0.
-    Inert(Inert),
-}
-
-impl EquationOfState for Eos {
-    #[inline]
-    fn pressure(&self, rho: f64, e: f64) -> f64 {
-        match self {
-            Eos::IdealGas(m) => m.pressure(rho, e),
-            Eos::Jwl(m) => m.pressure(rho, e),
-            Eos::WaterPoly(m) => m.pressure(rho, e),
-            Eos::MieGruneisen(m) => m.pressure(rho, e),
-            Eos::Inert(m) => m.pressure(rho, e),
-        }
-    }
-
-    #[inline]
-    fn sound_speed_sq(&self, rho: f64, e: f64) -> f64 {
-        match self {
-            Eos::IdealGas(m) => m.sound_speed_sq(rho, e),
-            Eos::Jwl(m) => m.sound_speed_sq(rho, e),
-            Eos::WaterPoly(m) => m.sound_speed_sq(rho, e),
-            Eos::MieGruneisen(m) => m.sound_speed_sq(rho, e),
-            Eos::Inert(m) => m.sound_speed_sq(rho, e),
-        }
-    }
+    Inert in inert,
 }
 
 impl Eos {
-    /// Whether the model is a gas (ideal gas or detonation products): the materials whose
-    /// pressure makes the chamber's equilibrium gas pressure.
-    pub fn is_gas(&self) -> bool {
-        matches!(self, Eos::IdealGas(_) | Eos::Jwl(_))
-    }
-
-    /// The model's name, identical to its `type` tag in case files.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Eos::IdealGas(_) => "ideal_gas",
-            Eos::Jwl(_) => "jwl",
-            Eos::WaterPoly(_) => "water_poly",
-            Eos::MieGruneisen(_) => "mie_gruneisen",
-            Eos::Inert(_) => "inert",
-        }
-    }
-
     /// Pressure, sound speed and whether the sound speed was floored.
     ///
     /// Returns `(p, c, clamped)` with `c = sqrt(max(c^2, c2_floor))` (REFERENCE.md 1:
@@ -136,36 +164,6 @@ impl Eos {
         } else {
             (p, c2_floor.sqrt(), true)
         }
-    }
-}
-
-impl From<IdealGas> for Eos {
-    fn from(m: IdealGas) -> Self {
-        Eos::IdealGas(m)
-    }
-}
-
-impl From<Jwl> for Eos {
-    fn from(m: Jwl) -> Self {
-        Eos::Jwl(m)
-    }
-}
-
-impl From<WaterPoly> for Eos {
-    fn from(m: WaterPoly) -> Self {
-        Eos::WaterPoly(m)
-    }
-}
-
-impl From<MieGruneisen> for Eos {
-    fn from(m: MieGruneisen) -> Self {
-        Eos::MieGruneisen(m)
-    }
-}
-
-impl From<Inert> for Eos {
-    fn from(m: Inert) -> Self {
-        Eos::Inert(m)
     }
 }
 
@@ -274,7 +272,8 @@ mod tests {
             MieGruneisen::default().into(),
             Inert::default().into(),
         ];
-        for eos in all {
+        assert_eq!(Eos::defaults(), all.to_vec());
+        for eos in Eos::defaults() {
             let s = toml::to_string(&eos).unwrap();
             assert!(
                 s.contains(&format!("type = \"{}\"", eos.name())),
@@ -283,6 +282,24 @@ mod tests {
             );
             assert_eq!(parse(&s).unwrap(), eos, "{s}");
         }
+    }
+
+    /// The gases are the ideal gas and the detonation products (the list `is_gas` was
+    /// before each model answered it), and only the inert material is inert.
+    #[test]
+    fn gases_and_inert_are_the_models_answers() {
+        let gases: Vec<&str> = Eos::defaults()
+            .iter()
+            .filter(|m| m.is_gas())
+            .map(|m| m.name())
+            .collect();
+        assert_eq!(gases, ["ideal_gas", "jwl"]);
+        let inert: Vec<&str> = Eos::defaults()
+            .iter()
+            .filter(|m| m.is_inert())
+            .map(|m| m.name())
+            .collect();
+        assert_eq!(inert, ["inert"]);
     }
 
     #[test]

@@ -63,6 +63,12 @@ impl WaterPoly {
 }
 
 impl EquationOfState for WaterPoly {
+    /// Not a gas: a liquid.
+    #[inline]
+    fn is_gas(&self) -> bool {
+        false
+    }
+
     /// Eq. (7) for mu > 0, eq. (8) for mu <= 0.
     #[inline]
     fn pressure(&self, rho: f64, e: f64) -> f64 {

@@ -4,14 +4,24 @@
 //! virtual particle of the paper, section 4.5; Libersky & Petschek 1993) at the mirror
 //! position with the same mass, density, energy, pressure and smoothing length. Planes are
 //! processed in turn over real particles *and the ghosts of earlier planes*, so corners get
-//! the mirror of the mirror. Two velocity rules:
+//! the mirror of the mirror. Each [`FaceKind`] carries its rules together: the velocity of
+//! its ghosts ([`FaceKind::ghost_velocity`]), its force and the step limit of that force
+//! ([`FaceKind::repels`], [`WallRepulsion`] in `wall.rs`) and what happens to a particle
+//! found beyond it ([`FaceKind::on_crossing`]). Three velocity rules:
 //! - `symmetry`: normal component reversed, tangential kept (symmetry plane, free-slip wall);
 //! - `no_slip`: the whole velocity reversed (the paper's "opposite velocities");
-//! - `wall`: `no_slip` mirrors (type II) plus the type-I repulsion of Monaghan (1994),
-//!   REFERENCE.md section 5, `F/m = D [(r0/r)^12 - (r0/r)^4] / r` normal to the wall for
-//!   `r < r0`. The type-I particles are taken as a continuous layer on the wall, so the
-//!   force acts along the wall normal at the particle's distance `r` from it; they are not
-//!   added to the SPH sums, where the mirrors already complete the kernel support.
+//! - `wall`: the `symmetry` mirrors (type II; normal component reversed) plus the type-I
+//!   repulsion of Monaghan (1994), REFERENCE.md section 5,
+//!   `F/m = D [(r0/r)^12 - (r0/r)^4] / r` normal to the wall for `r < r0`. The type-I
+//!   particles are taken as a continuous layer on the wall, so the force acts along the
+//!   wall normal at the particle's distance `r` from it; they are not added to the SPH
+//!   sums, where the mirrors already complete the kernel support.
+//!
+//! An `open` face has no ghosts and no force: particles may leave through it.
+
+mod wall;
+
+pub use wall::{wall_repulsion, WallRepulsion};
 
 use crate::engine::particles::Particles;
 use crate::vector::Vector;
@@ -36,6 +46,81 @@ pub enum FaceKind {
     /// the type-I repulsive force of [`wall_repulsion`]; a particle found beyond it stops
     /// the run.
     Wall,
+}
+
+/// What happens to a real particle found beyond a face after the drift.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Crossing {
+    /// Nothing: it has left the domain (an open face).
+    Leave,
+    /// Put back by reflecting its position and normal velocity (legitimate by symmetry:
+    /// symmetry and no-slip mirror planes; [`reflect_crossings`]).
+    Reflect,
+    /// The run stops: nothing can pass a rigid wall ([`escaped`]).
+    Stop,
+}
+
+impl FaceKind {
+    /// Whether the face is a mirror plane with ghosts (all kinds but `open`).
+    #[inline]
+    pub fn mirrors(self) -> bool {
+        self != FaceKind::Open
+    }
+
+    /// Velocity of the ghost of particle `i` (real, or a ghost of an earlier plane) across
+    /// a mirror plane normal to `axis`: normal component reversed (`symmetry`, `wall`),
+    /// or the opposite of the real particle's velocity (`no_slip`). Not called for `open`
+    /// faces (no ghosts; returns the velocity unchanged).
+    #[inline]
+    pub fn ghost_velocity<const D: usize>(
+        self,
+        p: &Particles<D>,
+        i: usize,
+        axis: usize,
+    ) -> Vector<D> {
+        let mut v = p.v[i];
+        match self {
+            FaceKind::Symmetry | FaceKind::Wall => v[axis] = -v[axis],
+            // opposite of the real particle's velocity, also for a corner ghost
+            // (reversing the intermediate ghost's again would restore +v)
+            FaceKind::NoSlip => {
+                let src = if i < p.n_real { i } else { p.src[i] as usize };
+                v = p.v[src];
+                v.iter_mut().for_each(|c| *c = -*c);
+            }
+            FaceKind::Open => {}
+        }
+        v
+    }
+
+    /// Whether the face acts on the particles by the type-I repulsion (with its step
+    /// limit), [`WallRepulsion`]: only walls.
+    #[inline]
+    pub fn repels(self) -> bool {
+        self == FaceKind::Wall
+    }
+
+    /// What happens to a real particle found beyond the face.
+    #[inline]
+    pub fn on_crossing(self) -> Crossing {
+        match self {
+            FaceKind::Open => Crossing::Leave,
+            FaceKind::Symmetry | FaceKind::NoSlip => Crossing::Reflect,
+            FaceKind::Wall => Crossing::Stop,
+        }
+    }
+
+    /// Extra distance (m) that new particles keep from the face beyond their own spacing:
+    /// `wall_margin` from a repelling face (so that they do not start inside its
+    /// repulsion), 0 from the others ([`crate::engine::refine::split`]).
+    #[inline]
+    pub fn keep_clear(self, wall_margin: f64) -> f64 {
+        if self.repels() {
+            wall_margin
+        } else {
+            0.0
+        }
+    }
 }
 
 /// A mirror plane `x[axis] = pos`; `upper` is true for the max face (fluid below it).
@@ -64,7 +149,7 @@ impl Plane {
 pub fn build_ghosts<const D: usize>(p: &mut Particles<D>, planes: &[Plane], reach: f64) -> usize {
     p.clear_ghosts();
     for pl in planes {
-        if pl.kind == FaceKind::Open {
+        if !pl.kind.mirrors() {
             continue;
         }
         let n_now = p.len();
@@ -73,18 +158,7 @@ pub fn build_ghosts<const D: usize>(p: &mut Particles<D>, planes: &[Plane], reac
             if d < reach {
                 let mut x = p.x[i];
                 x[pl.axis] = 2.0 * pl.pos - x[pl.axis];
-                let mut v = p.v[i];
-                match pl.kind {
-                    FaceKind::Symmetry | FaceKind::Wall => v[pl.axis] = -v[pl.axis],
-                    // opposite of the real particle's velocity, also for a corner ghost
-                    // (reversing the intermediate ghost's again would restore +v)
-                    FaceKind::NoSlip => {
-                        let src = if i < p.n_real { i } else { p.src[i] as usize };
-                        v = p.v[src];
-                        v.iter_mut().for_each(|c| *c = -*c);
-                    }
-                    FaceKind::Open => unreachable!(),
-                }
+                let v = pl.kind.ghost_velocity(p, i, pl.axis);
                 p.push_ghost(i, x, v);
             }
         }
@@ -105,22 +179,12 @@ pub fn refresh_ghosts<const D: usize>(p: &mut Particles<D>) {
     }
 }
 
-/// Type-I wall repulsion (Monaghan 1994): acceleration along the wall normal, m/s^2, of a
-/// particle at distance `r` (m) from the wall, `D [(r0/r)^12 - (r0/r)^4] / r` for
-/// `r < r0`, zero beyond; `d_coef` (m^2/s^2) is of the order of the largest squared speed.
-#[inline]
-pub fn wall_repulsion(r: f64, r0: f64, d_coef: f64) -> f64 {
-    if r >= r0 || r <= 0.0 {
-        return 0.0;
-    }
-    let q = r0 / r;
-    let q4 = q * q * q * q;
-    d_coef * (q4 * q4 * q4 - q4) / r
-}
-
 /// First real particle beyond a wall, if any: (index, plane).
 pub fn escaped<const D: usize>(p: &Particles<D>, planes: &[Plane]) -> Option<(usize, Plane)> {
-    for pl in planes.iter().filter(|pl| pl.kind == FaceKind::Wall) {
+    for pl in planes
+        .iter()
+        .filter(|pl| pl.kind.on_crossing() == Crossing::Stop)
+    {
         for i in 0..p.n_real {
             if pl.depth(p.x[i][pl.axis]) < 0.0 {
                 return Some((i, *pl));
@@ -141,7 +205,7 @@ pub fn reflect_crossings<const D: usize>(
     let mut n = 0;
     for pl in planes
         .iter()
-        .filter(|pl| matches!(pl.kind, FaceKind::Symmetry | FaceKind::NoSlip))
+        .filter(|pl| pl.kind.on_crossing() == Crossing::Reflect)
     {
         for i in 0..p.n_real {
             if pl.depth(p.x[i][pl.axis]) < 0.0 {

@@ -1,0 +1,157 @@
+//! The rigid wall's type-I repulsion (Monaghan 1994; paper section 4.5, REFERENCE.md
+//! section 5): the force, its constants and the step limit that resolves it. The wall's
+//! ghosts are the symmetry mirrors ([`super::FaceKind::ghost_velocity`]); a particle found
+//! beyond a wall stops the run ([`super::escaped`]).
+
+use super::Plane;
+use crate::engine::particles::Particles;
+use crate::physics::material::Material;
+use crate::physics::scheme::Rates;
+
+/// Type-I wall repulsion (Monaghan 1994): acceleration along the wall normal, m/s^2, of a
+/// particle at distance `r` (m) from the wall, `D [(r0/r)^12 - (r0/r)^4] / r` for
+/// `r < r0`, zero beyond; `d_coef` (m^2/s^2) is of the order of the largest squared speed.
+#[inline]
+pub fn wall_repulsion(r: f64, r0: f64, d_coef: f64) -> f64 {
+    if r >= r0 || r <= 0.0 {
+        return 0.0;
+    }
+    let q = r0 / r;
+    let q4 = q * q * q * q;
+    d_coef * (q4 * q4 * q4 - q4) / r
+}
+
+/// The type-I wall force of a run (the function [`wall_repulsion`] on every repelling
+/// plane) with its constants and the step limit it sets.
+///
+/// The force must be conservative, or a chamber gains energy at every wall reflection
+/// (measured: +50 % in 250 us with `r0 = h/3` and `D` the running maximum of
+/// `|v|^2 + c^2`), so both parameters are constants, fixed at the first application:
+/// `r0` is a property of the walls, `h(0)/6` of the particles that start next to a wall
+/// (the smallest; the mirrors carry the wall pressure, the repulsion is a last barrier that
+/// lets the first layer compress to a third of its initial spacing from the wall), the
+/// same for every particle (with each particle's own `h(0)/6`, finely resolved products
+/// particles got a range 8 times shorter and a stiffness 8 times higher, and the chamber
+/// gained 5 % of its energy in kicks at the wall), and `D` the square of the largest
+/// detonation velocity (else of the largest initial sound speed, at least 1 m/s). The step
+/// resolves the force ("wall repulsion" in the step limiter): no approaching particle
+/// moves more than a fraction xi of its distance to the repulsion's onset in one step,
+/// and within the repulsion the step is at most `1/omega = r0/sqrt(8 D)` (half the
+/// leapfrog's stability limit for the force's linear rise `8 D (r0 - r)/r0^2` at its
+/// onset) and at most `xi sqrt(r/a)`.
+#[derive(Debug, Clone, Copy)]
+pub struct WallRepulsion {
+    /// Smallest stable step of the particles under the wall repulsion, s, and which.
+    dt: (f64, usize),
+    /// Constant range `r0` (m) of the wall repulsion (0 until the first application), and
+    /// its `D`, m^2/s^2.
+    r0: f64,
+    d: f64,
+    /// Power of the wall repulsion at the current state, W/m^(3-d).
+    power: f64,
+}
+
+impl Default for WallRepulsion {
+    fn default() -> Self {
+        WallRepulsion {
+            dt: (f64::INFINITY, 0),
+            r0: 0.0,
+            d: 0.0,
+            power: 0.0,
+        }
+    }
+}
+
+impl WallRepulsion {
+    /// The range `r0` of the repulsion, m (0 before the first application).
+    pub fn range(&self) -> f64 {
+        self.r0
+    }
+
+    /// Power of the repulsion at the state of the last application, W/m^(3-d).
+    pub fn power(&self) -> f64 {
+        self.power
+    }
+
+    /// The step limit of the last application, s, and the particle that set it
+    /// (infinite without walls).
+    pub fn step_limit(&self) -> (f64, usize) {
+        self.dt
+    }
+
+    /// Adds the repulsion of every repelling plane to the real particles' accelerations
+    /// `rates[i].dv` and records its step limit and power (see the type's doc); `xi` is the
+    /// Courant number. The constants are set at the first call that finds a wall, from
+    /// the particles and the materials' detonation velocities.
+    pub fn apply<const D: usize>(
+        &mut self,
+        planes: &[Plane],
+        p: &Particles<D>,
+        materials: &[Material],
+        xi: f64,
+        rates: &mut [Rates<D>],
+    ) {
+        self.dt = (f64::INFINITY, 0);
+        if !planes.iter().any(|pl| pl.kind.repels()) {
+            return;
+        }
+        if self.r0 == 0.0 {
+            let walls: Vec<&Plane> = planes.iter().filter(|pl| pl.kind.repels()).collect();
+            let near = (0..p.n_real)
+                .filter(|&i| {
+                    walls
+                        .iter()
+                        .any(|pl| pl.depth(p.x[i][pl.axis]) < 2.0 * p.h[i])
+                })
+                .map(|i| p.h[i])
+                .fold(f64::INFINITY, f64::min);
+            let any = p.h[..p.n_real]
+                .iter()
+                .cloned()
+                .fold(f64::INFINITY, f64::min);
+            let h0 = if near.is_finite() { near } else { any };
+            self.r0 = if h0.is_finite() { h0 / 6.0 } else { 0.0 };
+            let det = materials
+                .iter()
+                .filter_map(|m| m.explosive.map(|e| e.velocity))
+                .fold(0.0, f64::max);
+            let c0 = p.c[..p.n_real].iter().cloned().fold(1.0, f64::max);
+            self.d = if det > 0.0 { det * det } else { c0 * c0 };
+        }
+        let r0 = self.r0;
+        let t_stiff = r0 / (8.0 * self.d).sqrt();
+        let mut power = 0.0;
+        for pl in planes.iter().filter(|pl| pl.kind.repels()) {
+            for i in 0..p.n_real {
+                let r = pl.depth(p.x[i][pl.axis]);
+                // speed toward the wall: no step may carry a particle near the wall across
+                // more than a fraction xi of its distance to it, or it lands deep inside the
+                // stiff (r^-13) repulsion and is thrown back with energy it never had
+                let toward = if pl.upper {
+                    p.v[i][pl.axis]
+                } else {
+                    -p.v[i][pl.axis]
+                };
+                if r < 2.0 * p.h[i].max(r0) && toward > 0.0 {
+                    let dt = (xi * (r - r0) / toward).max(t_stiff);
+                    if dt < self.dt.0 {
+                        self.dt = (dt, i);
+                    }
+                }
+                let a = wall_repulsion(r, r0, self.d);
+                if a != 0.0 {
+                    // and resolve the repulsion itself: its stiffness and the distance
+                    let dt = (xi * (r / a).sqrt()).min(t_stiff);
+                    if dt < self.dt.0 {
+                        self.dt = (dt, i);
+                    }
+                    // the force points into the fluid
+                    let an = if pl.upper { -a } else { a };
+                    rates[i].dv[pl.axis] += an;
+                    power += p.m[i] * an * p.v[i][pl.axis];
+                }
+            }
+        }
+        self.power = power;
+    }
+}

@@ -1,0 +1,109 @@
+//! Step control: the stable time step of the leapfrog, eq. (19) as corrected in
+//! REFERENCE.md section 7, and the other criteria that bound it, with the parameters of
+//! the case's `[time]` stepping ([`StepParams`]).
+
+use crate::engine::particles::Particles;
+use crate::physics::detonation;
+use crate::physics::material::Material;
+use crate::physics::scheme::{Rates, SchemeParams};
+use crate::vector::norm2;
+use serde::{Deserialize, Serialize};
+
+/// Time-stepping parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StepParams {
+    /// Courant number xi of eq. (19).
+    pub courant: f64,
+    /// Largest step, s (0 = none).
+    pub dt_max: f64,
+    /// Floor on the squared sound speed, m^2/s^2 (REFERENCE.md section 1).
+    pub c2_floor: f64,
+    /// The run stops when the stable step falls below this fraction of the first step.
+    pub dt_collapse: f64,
+    /// Largest relative density change of a particle in one step (0 = the Courant
+    /// number). The explicit pressure work `p/rho^2 Drho` is exact only if p changes
+    /// little within the step: water slamming into a wall at 2 km/s doubled its density
+    /// within a few steps of 30 % and the chamber gained 10 % of its energy.
+    pub density_change: f64,
+}
+
+impl Default for StepParams {
+    fn default() -> Self {
+        StepParams {
+            courant: 0.3,
+            dt_max: 0.0,
+            c2_floor: 1e-12,
+            dt_collapse: 1e-7,
+            density_change: 0.0,
+        }
+    }
+}
+
+/// The stable step of the real particles with the particle and the criterion that set it:
+/// eq. (19) corrected (REFERENCE.md section 7),
+/// `dt = min_i xi h_i / (h_i |div v_i| + c_i + 1.2 (alpha c_i + beta max(h_i |div v_i|, mu_i)))`
+/// with `mu_i` the largest pair `mu_ij` of the viscosity, eq. (15); `dt <= xi sqrt(h_i/|a_i|)`,
+/// `dt <= xi h_i / max_j |v_ij|` (no neighbour moves more than a fraction of `h` in one
+/// step, so that `h` can follow an expansion) and `dt <= f rho_i / |Drho_i/Dt|` (`f` the
+/// [`StepParams::density_change`], else `xi`); an explosive particle not yet burnt also
+/// limits the step so that the front crosses at most `xi h` per step. `wall` is the step
+/// limit of the wall repulsion and the particle that set it
+/// ([`crate::engine::boundary::WallRepulsion::step_limit`]); `dt_max` caps the result.
+pub fn stable_dt_limiter<const D: usize>(
+    p: &Particles<D>,
+    rates: &[Rates<D>],
+    materials: &[Material],
+    scheme: &SchemeParams,
+    stepping: &StepParams,
+    t: f64,
+    wall: (f64, usize),
+) -> (f64, usize, &'static str) {
+    let xi = stepping.courant;
+    let (a, b) = (scheme.alpha, scheme.beta);
+    let mut best = (f64::INFINITY, 0usize, "none");
+    let mut take = |dt: f64, i: usize, why: &'static str| {
+        if dt < best.0 {
+            best = (dt, i, why);
+        }
+    };
+    for i in 0..p.n_real {
+        let r = &rates[i];
+        let h = p.h[i];
+        let c = p.c[i];
+        let hdiv = h * r.divv.abs();
+        // the viscous term uses the larger of h|div v| and the largest pair mu_ij
+        let denom = hdiv + c + 1.2 * (a * c + b * hdiv.max(r.mu_max));
+        if denom > 0.0 {
+            take(xi * h / denom, i, "CFL (19)");
+        }
+        if r.v_rel_max > 0.0 {
+            take(xi * h / r.v_rel_max, i, "relative speed of a neighbour");
+        }
+        // the density may change by at most a fraction xi per step (the paper's
+        // continuity form can differ from rho div v near large density contrasts)
+        if r.drho != 0.0 {
+            let f = if stepping.density_change > 0.0 {
+                stepping.density_change
+            } else {
+                xi
+            };
+            take(f * p.rho[i] / r.drho.abs(), i, "density change");
+        }
+        let acc = norm2(&r.dv).sqrt();
+        if acc > 0.0 {
+            take(xi * (h / acc).sqrt(), i, "acceleration");
+        }
+        if detonation::unburnt(p, i, t) {
+            let mat = &materials[p.mat[i] as usize];
+            if let Some(ex) = mat.explosive {
+                take(xi * h / ex.velocity, i, "detonation front");
+            }
+        }
+    }
+    take(wall.0, wall.1, "wall repulsion");
+    if stepping.dt_max > 0.0 && stepping.dt_max < best.0 {
+        best = (stepping.dt_max, 0, "dt_max");
+    }
+    best
+}

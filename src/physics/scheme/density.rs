@@ -1,0 +1,255 @@
+//! The density estimators that are kernel sums over the positions (the continuity density
+//! is a rate of [`super::rates`]): the same-material summation density, eq. (9), the number
+//! density, the hybrid targets and the Shepard re-initialisation. Which of them runs when
+//! is decided by [`super::DensityPlan`].
+
+#[cfg(doc)]
+use super::SchemeParams;
+use super::{pair_w, DensityMode, PairKernel};
+use crate::engine::neighbors::NeighbourList;
+use crate::engine::particles::Particles;
+use crate::physics::kernel;
+use rayon::prelude::*;
+
+/// Summation density over neighbours of the same material, eq. (9) with `f = rho`,
+/// self term included: `rho_i = sum_j m_j (W(r_ij, h_i) + W(r_ij, h_j))/2`. Writes real
+/// particles only.
+pub fn summation_density<const D: usize>(
+    p: &mut Particles<D>,
+    nl: &NeighbourList,
+    mode: PairKernel,
+) {
+    let n = p.n_real;
+    let pr: &Particles<D> = p;
+    let rho: Vec<f64> = (0..n)
+        .into_par_iter()
+        .with_min_len(128)
+        .map(|i| {
+            let (num, _) = same_material_sums(pr, nl, i, mode);
+            num
+        })
+        .collect();
+    p.rho[..n].copy_from_slice(&rho);
+}
+
+/// `(sum_j m_j W_ij, sum_j (m_j/rho_j) W_ij)` over particle `i` itself and its neighbours
+/// of the same material, with the pair kernel of `mode`.
+#[inline]
+fn same_material_sums<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    i: usize,
+    mode: PairKernel,
+) -> (f64, f64) {
+    let (xi, hi, mi) = (p.x[i], p.h[i], p.mat[i]);
+    let w0 = kernel::w::<D>(0.0, hi);
+    let mut num = p.m[i] * w0;
+    let mut den = p.m[i] / p.rho[i] * w0;
+    for &j in nl.of(i) {
+        let j = j as usize;
+        if p.mat[j] == mi {
+            let r = crate::vector::norm2(&crate::vector::sub(&xi, &p.x[j])).sqrt();
+            let w = pair_w::<D>(r, hi, p.h[j], mode);
+            num += p.m[j] * w;
+            den += p.m[j] / p.rho[j] * w;
+        }
+    }
+    (num, den)
+}
+
+/// Number density, `rho_i = m_i sum_j W_ij` over particle `i` itself and all its
+/// neighbours (every material, ghosts included) with the symmetrised kernel (see
+/// [`DensityMode::Number`]). Writes real particles only.
+pub fn number_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList, mode: PairKernel) {
+    let n = p.n_real;
+    let pr: &Particles<D> = p;
+    let rho: Vec<f64> = (0..n)
+        .into_par_iter()
+        .with_min_len(128)
+        .map(|i| number_density_of(pr, nl, i, mode))
+        .collect();
+    p.rho[..n].copy_from_slice(&rho);
+}
+
+/// `m_i sum_j W_ij` over particle `i` itself and all its neighbours.
+#[inline]
+fn number_density_of<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    i: usize,
+    mode: PairKernel,
+) -> f64 {
+    let (xi, hi) = (p.x[i], p.h[i]);
+    let mut sum = kernel::w::<D>(0.0, hi);
+    for &j in nl.of(i) {
+        let j = j as usize;
+        let r = crate::vector::norm2(&crate::vector::sub(&xi, &p.x[j])).sqrt();
+        sum += pair_w::<D>(r, hi, p.h[j], mode);
+    }
+    p.m[i] * sum
+}
+
+/// The kernel-sum density of a [`DensityMode::is_summation`] mode (no-op for the others:
+/// the hybrid density goes through [`hybrid_targets`] and [`apply_hybrid`]).
+pub fn sum_density<const D: usize>(
+    mode: DensityMode,
+    p: &mut Particles<D>,
+    nl: &NeighbourList,
+    pair: PairKernel,
+) {
+    match mode {
+        DensityMode::Summation => summation_density(p, nl, pair),
+        DensityMode::Number => number_density(p, nl, pair),
+        DensityMode::Continuity | DensityMode::Hybrid | DensityMode::GasNumber => {}
+    }
+}
+
+/// [`DensityMode::Hybrid`]: for every real particle, its same-material summation density
+/// and whether it is to take it outright (all of its neighbours are of its own material).
+/// A material with a finite `liquid_cap[mat]` (kg/m^3) only gets the floor, and never above
+/// the cap (its reference density, where the liquid's pressure is about zero). A material
+/// marked in `number[mat]` takes its number density outright ([`DensityMode::GasNumber`]).
+pub fn hybrid_targets<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    liquid_cap: &[f64],
+    number: &[bool],
+    mode: PairKernel,
+) -> Vec<(f64, bool)> {
+    (0..p.n_real)
+        .into_par_iter()
+        .with_min_len(128)
+        .map(|i| {
+            let mi = p.mat[i];
+            if number.get(mi as usize).copied().unwrap_or(false) {
+                return (number_density_of(p, nl, i, mode), true);
+            }
+            let cap = liquid_cap.get(mi as usize).copied().unwrap_or(f64::NAN);
+            if cap.is_finite() {
+                return (same_material_sums(p, nl, i, mode).0.min(cap), false);
+            }
+            let sum = same_material_sums(p, nl, i, mode).0;
+            (sum, nl.of(i).iter().all(|&j| p.mat[j as usize] == mi))
+        })
+        .collect()
+}
+
+/// Applies [`hybrid_targets`]: the summation density in the interior, at least the
+/// summation density at interfaces. Returns how many densities were changed.
+pub fn apply_hybrid(rho: &mut [f64], targets: &[(f64, bool)]) -> usize {
+    let mut count = 0;
+    for (r, &(sum, interior)) in rho.iter_mut().zip(targets) {
+        if interior || sum > *r {
+            *r = sum;
+            count += 1;
+        }
+    }
+    count
+}
+
+/// Shepard-filtered density over neighbours of the same material (see
+/// [`SchemeParams::reinit_every`]). Writes real particles only.
+pub fn shepard_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList, mode: PairKernel) {
+    let n = p.n_real;
+    let pr: &Particles<D> = p;
+    let rho: Vec<f64> = (0..n)
+        .into_par_iter()
+        .with_min_len(128)
+        .map(|i| {
+            let (num, den) = same_material_sums(pr, nl, i, mode);
+            if den > 0.0 {
+                num / den
+            } else {
+                pr.rho[i]
+            }
+        })
+        .collect();
+    p.rho[..n].copy_from_slice(&rho);
+}
+
+/// How the density is updated in one evaluation and the closing kick of its step, as
+/// decided by [`super::SchemeParams::density_plan`]; the time loop follows it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DensityPlan {
+    /// Integrated by the continuity equation, eq. (17a), only.
+    Continuity,
+    /// Integrated by continuity and, at this evaluation, re-initialised by the
+    /// Shepard-filtered summation over the same material ([`shepard_density`], see
+    /// [`SchemeParams::reinit_every`]).
+    Reinit,
+    /// A kernel sum over the positions ([`sum_density`] of this
+    /// [`DensityMode::is_summation`] mode), not integrated in time: it is computed at every
+    /// evaluation (also within the density-based smoothing-length iteration) and the
+    /// closing kick keeps it.
+    Sum(DensityMode),
+    /// Integrated by continuity, bounded at every evaluation by the summation targets of
+    /// [`hybrid_targets`] and again after the closing kick ([`DensityMode::Hybrid`]; with
+    /// `gas_number` the gases take their number density, [`DensityMode::GasNumber`]).
+    Hybrid { gas_number: bool },
+}
+
+impl DensityPlan {
+    /// Whether the closing kick integrates the density by its rate (false for a kernel
+    /// sum, which `evaluate` has just computed at the new positions and must not be
+    /// overwritten).
+    pub fn integrated(self) -> bool {
+        !matches!(self, DensityPlan::Sum(_))
+    }
+
+    /// Whether the density is a kernel sum of the positions (the density-based smoothing
+    /// length then iterates `rho(h) -> h(rho)`).
+    pub fn is_sum(self) -> bool {
+        matches!(self, DensityPlan::Sum(_))
+    }
+
+    /// Whether the closing kick is followed by the hybrid bound ([`apply_hybrid`] with the
+    /// targets of the evaluation), so that it does not undo it.
+    pub fn bounds_after_kick(self) -> bool {
+        matches!(self, DensityPlan::Hybrid { .. })
+    }
+
+    /// The kernel-sum density of this plan at the current positions (real particles; the
+    /// neighbour lists built). The hybrid targets are written into `targets`; a material
+    /// is a gas where `gas[mat]`, and a liquid or solid gets its reference density
+    /// `rho0[mat]` (infinite when unknown) as the cap of its floor. Returns `None` when the
+    /// plan computes no density here (the state is unchanged), else how many densities the
+    /// hybrid bound changed (0 for the other plans).
+    pub fn apply<const D: usize>(
+        self,
+        p: &mut Particles<D>,
+        nl: &NeighbourList,
+        pair: PairKernel,
+        gas: &[bool],
+        rho0: &[Option<f64>],
+        targets: &mut Vec<(f64, bool)>,
+    ) -> Option<usize> {
+        match self {
+            DensityPlan::Continuity => None,
+            DensityPlan::Hybrid { gas_number } => {
+                let cap: Vec<f64> = gas
+                    .iter()
+                    .zip(rho0)
+                    .map(|(&g, r)| {
+                        if g {
+                            f64::NAN
+                        } else {
+                            r.unwrap_or(f64::INFINITY)
+                        }
+                    })
+                    .collect();
+                let number: Vec<bool> = gas.iter().map(|&g| gas_number && g).collect();
+                *targets = hybrid_targets(p, nl, &cap, &number, pair);
+                let n = p.n_real;
+                Some(apply_hybrid(&mut p.rho[..n], targets))
+            }
+            DensityPlan::Sum(mode) => {
+                sum_density(mode, p, nl, pair);
+                Some(0)
+            }
+            DensityPlan::Reinit => {
+                shepard_density(p, nl, pair);
+                Some(0)
+            }
+        }
+    }
+}

@@ -1,0 +1,51 @@
+//! Quasi-1D geometry (cylindrical and spherical symmetry of a 1D case): the symmetry and
+//! the geometric factors that the planar SPH operators take.
+
+use serde::{Deserialize, Serialize};
+
+/// Symmetry of a 1D problem (REFERENCE.md section 3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Geometry {
+    /// Slab symmetry (plain 1D, and always in 2D/3D).
+    #[default]
+    Planar,
+    /// Cylindrical symmetry: x is the radius, n = 1.
+    Cylindrical,
+    /// Spherical symmetry: x is the radius, n = 2.
+    Spherical,
+}
+
+impl Geometry {
+    /// Exponent n of the geometric source terms.
+    pub fn n(self) -> f64 {
+        match self {
+            Geometry::Planar => 0.0,
+            Geometry::Cylindrical => 1.0,
+            Geometry::Spherical => 2.0,
+        }
+    }
+
+    /// Measure factor of a shell: 1, 2 pi r, 4 pi r^2 (true mass = factor(r0) x 1D mass).
+    pub fn measure(self, r: f64) -> f64 {
+        match self {
+            Geometry::Planar => 1.0,
+            Geometry::Cylindrical => 2.0 * std::f64::consts::PI * r.abs(),
+            Geometry::Spherical => 4.0 * std::f64::consts::PI * r * r,
+        }
+    }
+}
+
+/// Quasi-1D cylindrical/spherical symmetry with the planar SPH operators (REFERENCE.md 3).
+///
+/// Particles keep their planar (1D) mass `m = rho0 dr0`. The SPH sums use the planar
+/// density `rho* = rho g` with `g = (r/r0)^n`, while `rho` is the true density, so that
+/// `Drho/Dt = (1/g) Drho*/Dt - n rho v / r` (the continuity equation with the geometric
+/// term), `Dv/Dt = -(1/rho) dp/dr = g x (planar SPH acceleration)` (no geometric term), and
+/// `De/Dt = g x (planar SPH energy rate) - n p v / (rho r)`.
+pub struct GeoFactors<'a> {
+    /// The exponent n.
+    pub n: f64,
+    /// `g_j = (r_j / r0_j)^n` for every particle (ghosts: their source's).
+    pub g: &'a [f64],
+}

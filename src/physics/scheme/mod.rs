@@ -1,0 +1,214 @@
+//! The SPH scheme as one unit: its options, their consistency check, the density
+//! estimators and the pair terms. The standard scheme is the paper's: the pair terms of
+//! eq. (17) with Monaghan's artificial viscosity, eqs. (14)-(16), gathered per particle
+//! (each particle sums over its own neighbours, so the result is the same whatever the
+//! number of threads).
+//!
+//! | file          | what                                                                 |
+//! |---------------|----------------------------------------------------------------------|
+//! | `mod.rs`      | [`SchemeParams`] (the case's `[scheme]` table), its [`SchemeParams::check`], the interface the time loop calls ([`SchemeParams::rates`], [`SchemeParams::density_plan`]) |
+//! | `options.rs`  | the option enums with the equations they select, the pair kernel     |
+//! | `geometry.rs` | quasi-1D geometry and its factors ([`Geometry`], [`GeoFactors`])     |
+//! | `density.rs`  | the kernel-sum density estimators and the [`DensityPlan`]            |
+//! | `rates.rs`    | the pair loop: viscosity, pressure terms, energy, continuity rate    |
+//!
+//! # The interface
+//!
+//! The time loop (`crate::engine::integrate`) asks the scheme two things and decides
+//! nothing about the options itself:
+//! - [`SchemeParams::density_plan`]: how the density is updated in this evaluation and
+//!   step (which estimator, whether the continuity density is integrated, whether it is
+//!   re-initialised or bounded), as a [`DensityPlan`] that it follows;
+//! - [`SchemeParams::rates`]: the rates [`Rates`] of every real particle at the current
+//!   state (with the ghosts of the boundaries and the neighbour lists built).
+//!
+//! # Adding a scheme
+//!
+//! A new scheme (e.g. a Riemann-type multi-material scheme) is one new file, say
+//! `riemann.rs`, with a `compute_rates` of the same signature as [`rates::compute_rates`]
+//! (and, if it has its own density estimate, its kernel sums), declared here with
+//! `mod riemann;`, and one registration: an option selecting it (a variant of an enum in
+//! `options.rs`, read with `#[serde(default)]` so that existing case files keep their
+//! meaning) and its arm in [`SchemeParams::rates`] (and, if needed, in
+//! [`SchemeParams::density_plan`] and [`SchemeParams::check`]). The engine does not change.
+
+mod density;
+mod geometry;
+mod options;
+pub mod rates;
+#[cfg(test)]
+mod tests;
+
+/// The burn model is the detonation's ([`crate::physics::detonation`]); a scheme option.
+pub use crate::physics::detonation::UnburntModel;
+pub use density::{
+    apply_hybrid, hybrid_targets, number_density, shepard_density, sum_density, summation_density,
+    DensityPlan,
+};
+pub use geometry::{GeoFactors, Geometry};
+pub use options::{
+    pair_grad, pair_w, ContinuityForm, DensityMode, EnergyForm, MomentumForm, PairKernel,
+};
+pub use rates::{artificial_viscosity, compute_rates, Rates};
+
+use crate::engine::neighbors::NeighbourList;
+use crate::engine::particles::Particles;
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the pair physics.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SchemeParams {
+    /// `alpha_Pi` of eq. (14).
+    pub alpha: f64,
+    /// `beta_Pi` of eq. (14).
+    pub beta: f64,
+    /// `varphi = eta h_ij` of eq. (15); paper 0.1.
+    pub eta: f64,
+    pub density: DensityMode,
+    pub continuity: ContinuityForm,
+    pub momentum: MomentumForm,
+    pub energy: EnergyForm,
+    /// With continuity density: every this many steps the density is re-initialised by the
+    /// Shepard-filtered summation over the same material,
+    /// `rho_i = sum_j m_j W_ij / sum_j (m_j/rho_j) W_ij` (Colagrossi & Landrini 2003),
+    /// which removes the drift of the continuity density in violent expansions while
+    /// keeping material interfaces sharp. 0 = never (the paper's scheme).
+    pub reinit_every: u64,
+    /// Model of unreacted explosive ahead of the detonation front.
+    pub unburnt: UnburntModel,
+    /// How the kernel of a pair is symmetrised.
+    pub pair_kernel: PairKernel,
+    /// `alpha_u` of the artificial thermal conductivity between particles of the same
+    /// material (Price 2008, J. Comput. Phys. 227, eq. 28; 0 = none, the paper's scheme):
+    /// `De_i/Dt += sum_j m_j alpha_u v_sig (e_i - e_j)/rho_ij  (x_ij/r) . grad_i W_ij` with
+    /// `v_sig = sqrt(|p_i - p_j|/rho_ij)`, `rho_ij` the mean density. It conserves the total
+    /// energy pair by pair and lets a shock-heated gas particle share its excess internal
+    /// energy with its neighbours until their pressures agree: with a summation density a
+    /// hot particle cannot take the larger volume its entropy calls for, and stays a
+    /// pressure spike (a "pressure blip" at a contact).
+    pub conductivity: f64,
+    /// Bit `k` set: material `k` is a gas (set by the simulation from its materials; used
+    /// by [`DensityMode::GasNumber`]).
+    #[serde(skip)]
+    pub gas_mask: u64,
+}
+
+/// An inconsistent combination of scheme options: the case key at fault and what was
+/// expected.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SchemeError {
+    pub key: &'static str,
+    pub message: String,
+}
+
+impl SchemeParams {
+    /// The consistency check of the options, run when a case is read: the viscosity
+    /// coefficients, what quasi-1D geometry supports, and the partners that the gas number
+    /// density needs.
+    pub fn check(&self, geometry: Geometry) -> Result<(), SchemeError> {
+        let err = |key: &'static str, message: String| Err(SchemeError { key, message });
+        if !(self.alpha >= 0.0 && self.beta >= 0.0 && self.eta > 0.0) {
+            return err("scheme", "expected alpha >= 0, beta >= 0, eta > 0".into());
+        }
+        if geometry != Geometry::Planar {
+            if self.density != DensityMode::Continuity {
+                return err(
+                    "scheme.density",
+                    "quasi-1D geometry needs the continuity density".into(),
+                );
+            }
+            if self.momentum == MomentumForm::Volume {
+                return err(
+                    "scheme.momentum",
+                    "quasi-1D geometry supports momentum = \"paper\" or \"symmetric\"".into(),
+                );
+            }
+        }
+        if self.density == DensityMode::GasNumber {
+            for (key, ok, want) in [
+                (
+                    "scheme.momentum",
+                    self.momentum == MomentumForm::Mixed,
+                    "mixed",
+                ),
+                (
+                    "scheme.continuity",
+                    self.continuity == ContinuityForm::Mixed,
+                    "mixed",
+                ),
+                (
+                    "scheme.energy",
+                    self.energy == EnergyForm::OwnPressure,
+                    "own_pressure",
+                ),
+            ] {
+                if !ok {
+                    return err(
+                        key,
+                        format!("density = \"gas_number\" needs {key} = \"{want}\" (its thermodynamic partner)"),
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether material `mat` is marked a gas in [`SchemeParams::gas_mask`].
+    #[inline(always)]
+    pub fn is_gas(&self, mat: u16) -> bool {
+        mat < 64 && self.gas_mask >> mat & 1 == 1
+    }
+}
+
+impl Default for SchemeParams {
+    fn default() -> Self {
+        SchemeParams {
+            alpha: 1.0,
+            beta: 1.0,
+            eta: 0.1,
+            density: DensityMode::Continuity,
+            continuity: ContinuityForm::Paper,
+            momentum: MomentumForm::Paper,
+            energy: EnergyForm::Paper,
+            reinit_every: 0,
+            unburnt: UnburntModel::Ramp,
+            pair_kernel: PairKernel::Mean,
+            conductivity: 0.0,
+            gas_mask: 0,
+        }
+    }
+}
+
+impl SchemeParams {
+    /// How the density is updated at the evaluation of step `step` (the steps taken so
+    /// far) and in the closing kick that follows it: the one place that reads
+    /// [`SchemeParams::density`] and [`SchemeParams::reinit_every`] for the time loop.
+    pub fn density_plan(&self, step: u64) -> DensityPlan {
+        match self.density {
+            DensityMode::Summation | DensityMode::Number => DensityPlan::Sum(self.density),
+            DensityMode::Hybrid => DensityPlan::Hybrid { gas_number: false },
+            DensityMode::GasNumber => DensityPlan::Hybrid { gas_number: true },
+            DensityMode::Continuity => {
+                if self.reinit_every > 0 && step > 0 && step.is_multiple_of(self.reinit_every) {
+                    DensityPlan::Reinit
+                } else {
+                    DensityPlan::Continuity
+                }
+            }
+        }
+    }
+
+    /// The rates of eq. (17) of every real particle over its neighbour list (ghosts
+    /// built): the scheme's entry point for the time loop (see the module doc).
+    pub fn rates<const D: usize>(
+        &self,
+        p: &Particles<D>,
+        nl: &NeighbourList,
+        geo: Option<&GeoFactors>,
+        scratch: &mut Vec<f64>,
+        out: &mut Vec<Rates<D>>,
+    ) {
+        rates::compute_rates(p, nl, self, geo, scratch, out)
+    }
+}

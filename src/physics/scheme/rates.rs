@@ -1,0 +1,267 @@
+//! The pair loop of the standard scheme: eq. (17) with Monaghan's artificial viscosity,
+//! eqs. (14)-(16), gathered per particle (each particle sums over its own neighbours, so
+//! the result is the same whatever the number of threads). The continuity rate, the
+//! pressure terms of the momentum and energy equations, the thermal conductivity and the
+//! quasi-1D geometric source terms are all computed here, pair by pair.
+
+use super::{
+    pair_grad, ContinuityForm, DensityMode, EnergyForm, GeoFactors, MomentumForm, SchemeParams,
+};
+use crate::engine::neighbors::NeighbourList;
+use crate::engine::particles::Particles;
+use crate::vector::{dot, Vector};
+use rayon::prelude::*;
+
+/// Time derivatives and diagnostics of one real particle.
+#[derive(Debug, Clone, Copy)]
+pub struct Rates<const D: usize> {
+    /// `Drho/Dt`, kg/m^3/s.
+    pub drho: f64,
+    /// `Dv/Dt`, m/s^2.
+    pub dv: Vector<D>,
+    /// `De/Dt`, W/kg.
+    pub de: f64,
+    /// SPH estimate of `div v`, 1/s: `-sum_j (m_j/rho_j) v_ij . grad_i W_ij`.
+    pub divv: f64,
+    /// Largest `h_ij |v_ij . x_ij| / (r^2 + varphi^2)` (the viscous `mu`), m/s, for the step.
+    pub mu_max: f64,
+    /// Largest relative speed `|v_ij|` to a neighbour, m/s (limits the step so that no
+    /// neighbour moves more than a fraction of `h` per step, approaching or receding).
+    pub v_rel_max: f64,
+    /// `D ln(rho*)/Dt` of the planar density that the kernel sees (= `Drho/Dt / rho` in
+    /// planar geometry), 1/s; drives eq. (21).
+    pub dln_rho_planar: f64,
+    /// Number of interacting neighbours (self excluded).
+    pub pairs: u32,
+}
+
+impl<const D: usize> Default for Rates<D> {
+    fn default() -> Self {
+        Rates {
+            drho: 0.0,
+            dv: [0.0; D],
+            de: 0.0,
+            divv: 0.0,
+            mu_max: 0.0,
+            v_rel_max: 0.0,
+            dln_rho_planar: 0.0,
+            pairs: 0,
+        }
+    }
+}
+
+/// Monaghan artificial viscosity `Pi_ij`, eqs. (14)-(16). `vr = v_ij . x_ij`, `r2 = |x_ij|^2`.
+/// Returns `(Pi_ij, |phi_ij|)`.
+#[inline(always)]
+pub fn artificial_viscosity(
+    vr: f64,
+    r2: f64,
+    h_ij: f64,
+    c_ij: f64,
+    rho_ij: f64,
+    prm: &SchemeParams,
+) -> (f64, f64) {
+    if vr >= 0.0 {
+        return (0.0, 0.0);
+    }
+    let vphi = prm.eta * h_ij;
+    let phi = h_ij * vr / (r2 + vphi * vphi);
+    (
+        (-prm.alpha * c_ij * phi + prm.beta * phi * phi) / rho_ij,
+        -phi,
+    )
+}
+
+/// Per-particle quantity reused by every pair: `p_i / rho_i^2` (paper form) or `p_i`.
+fn pressure_terms<const D: usize>(
+    p: &Particles<D>,
+    prm: &SchemeParams,
+    geo: Option<&GeoFactors>,
+    out: &mut Vec<f64>,
+) {
+    out.clear();
+    match (prm.momentum, geo) {
+        (MomentumForm::Paper | MomentumForm::Mixed, None) => {
+            out.extend(p.p.iter().zip(&p.rho).map(|(&pp, &r)| pp / (r * r)))
+        }
+        (MomentumForm::Paper | MomentumForm::Mixed, Some(g)) => out.extend((0..p.len()).map(|i| {
+            let r = p.rho[i] * g.g[i];
+            p.p[i] / (r * r)
+        })),
+        (MomentumForm::Symmetric, _) => out.extend_from_slice(&p.p),
+        // p V^2 = p m^2 / rho^2 (no quasi-1D geometry: rejected by the case checks)
+        (MomentumForm::Volume, _) => out.extend((0..p.len()).map(|i| {
+            let v = p.m[i] / p.rho[i];
+            p.p[i] * v * v
+        })),
+    }
+}
+
+/// Computes the rates of eq. (17) for every real particle over its neighbour list.
+pub fn compute_rates<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    prm: &SchemeParams,
+    geo: Option<&GeoFactors>,
+    scratch: &mut Vec<f64>,
+    out: &mut Vec<Rates<D>>,
+) {
+    pressure_terms(p, prm, geo, scratch);
+    let pt: &[f64] = scratch;
+    out.resize(p.n_real, Rates::default());
+    out.par_iter_mut()
+        .with_min_len(128)
+        .enumerate()
+        .for_each(|(i, r)| {
+            *r = rates_of(i, p, nl, prm, geo, pt);
+        });
+}
+
+#[inline(always)]
+fn rates_of<const D: usize>(
+    i: usize,
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    prm: &SchemeParams,
+    geo: Option<&GeoFactors>,
+    pt: &[f64],
+) -> Rates<D> {
+    let xi = p.x[i];
+    let vi = p.v[i];
+    let hi = p.h[i];
+    let ihi = 1.0 / hi;
+    let gi = geo.map_or(1.0, |g| g.g[i]);
+    let rhoi = p.rho[i] * gi; // planar density (= rho unless quasi-1D geometry)
+    let ci = p.c[i];
+    let pti = pt[i];
+    let mut acc = Rates::<D>::default();
+    let mut sum_vol = 0.0; // sum_j (m_j/rho_j) v_ij . grad W
+    let mut sum_mass = 0.0; // sum_j m_j v_ij . grad W
+    let mut sum_num = 0.0; // sum_j v_ij . grad W
+    let mut sum_mixed = 0.0; // mass form within the material, volume form across
+    let mati = p.mat[i];
+    let gas_number = prm.density == DensityMode::GasNumber;
+    let number_i = gas_number && prm.is_gas(mati);
+    let mut de = 0.0;
+    let mut vrel2 = 0.0;
+    for &j in nl.of(i) {
+        let j = j as usize;
+        let xj = &p.x[j];
+        let mut dx = [0.0; D];
+        let mut r2 = 0.0;
+        for k in 0..D {
+            dx[k] = xi[k] - xj[k];
+            r2 += dx[k] * dx[k];
+        }
+        let hj = p.h[j];
+        let h_ij = 0.5 * (hi + hj);
+        let r = r2.sqrt();
+        // symmetrised kernel gradient: grad_i W_ij = dx * g (see crate::engine::neighbors)
+        let g = pair_grad::<D>(r, ihi, hi, hj, prm.pair_kernel);
+        let vj = &p.v[j];
+        let mut vij = [0.0; D];
+        for k in 0..D {
+            vij[k] = vi[k] - vj[k];
+        }
+        let vr = dot(&vij, &dx);
+        let rhoj = p.rho[j] * geo.map_or(1.0, |g| g.g[j]);
+        let mj = p.m[j];
+        let (pi_ij, mu) =
+            artificial_viscosity(vr, r2, h_ij, 0.5 * (ci + p.c[j]), 0.5 * (rhoi + rhoj), prm);
+        let (press, own) = match prm.momentum {
+            MomentumForm::Paper => (pti + pt[j], pti),
+            MomentumForm::Symmetric => {
+                let inv = 1.0 / (rhoi * rhoj);
+                ((pti + pt[j]) * inv, pti * inv)
+            }
+            MomentumForm::Volume => {
+                let inv = 1.0 / (p.m[i] * mj);
+                ((pti + pt[j]) * inv, pti * inv)
+            }
+            MomentumForm::Mixed if gas_number => {
+                // each particle's weight w(.) of its own density rate (DensityMode::GasNumber)
+                let same = p.mat[j] == mati;
+                let wi = if number_i {
+                    p.m[i] / mj
+                } else if same {
+                    1.0
+                } else {
+                    rhoi / rhoj
+                };
+                let wj = if prm.is_gas(p.mat[j]) {
+                    mj / p.m[i]
+                } else if same {
+                    1.0
+                } else {
+                    rhoj / rhoi
+                };
+                (pti * wi + pt[j] * wj, pti * wi)
+            }
+            MomentumForm::Mixed => {
+                if p.mat[j] == mati {
+                    (pti + pt[j], pti)
+                } else {
+                    // (p_i + p_j)/(rho_i rho_j) from pt = p/rho^2
+                    let (a, b) = (rhoi / rhoj, rhoj / rhoi);
+                    (pti * a + pt[j] * b, pti * a)
+                }
+            }
+        };
+        let f = mj * (press + pi_ij) * g;
+        for k in 0..D {
+            acc.dv[k] -= f * dx[k];
+        }
+        let vgw = vr * g; // v_ij . grad_i W_ij
+        de += match prm.energy {
+            EnergyForm::Paper => 0.5 * f * vr,
+            EnergyForm::OwnPressure => mj * (own + 0.5 * pi_ij) * vgw,
+        };
+        if prm.conductivity > 0.0 && p.mat[j] == mati {
+            // Price (2008) eq. (28); r g = (x_ij/r) . grad_i W_ij
+            let rho_m = 0.5 * (p.rho[i] + p.rho[j]);
+            let vsig = ((p.p[i] - p.p[j]).abs() / rho_m).sqrt();
+            de += prm.conductivity * mj * vsig * (p.e[i] - p.e[j]) / rho_m * r * g;
+        }
+        sum_mass += mj * vgw;
+        sum_num += vgw;
+        sum_mixed += if p.mat[j] == mati {
+            mj * vgw
+        } else {
+            rhoi * mj / rhoj * vgw
+        };
+        sum_vol += mj / rhoj * vgw;
+        if mu > acc.mu_max {
+            acc.mu_max = mu;
+        }
+        let v2 = dot(&vij, &vij);
+        if v2 > vrel2 {
+            vrel2 = v2;
+        }
+        acc.pairs += 1;
+    }
+    acc.de = de;
+    acc.v_rel_max = vrel2.sqrt();
+    acc.divv = -sum_vol;
+    acc.drho = match (prm.density, prm.continuity) {
+        // the rate of the number density m_i sum_j W_ij itself (drives h and the step)
+        (DensityMode::Number, _) => p.m[i] * sum_num,
+        (DensityMode::GasNumber, _) if number_i => p.m[i] * sum_num,
+        (_, ContinuityForm::Paper) => sum_mass,
+        (_, ContinuityForm::Volume) => rhoi * sum_vol,
+        (_, ContinuityForm::Mixed) => sum_mixed,
+    };
+    // relative rate of the planar density, for the smoothing length (eq. 21)
+    acc.dln_rho_planar = acc.drho / rhoi;
+    if let Some(g) = geo {
+        // geometric source terms (REFERENCE.md section 3), see GeoFactors
+        let r = xi[0];
+        let vr_over_r = if r > 0.0 { vi[0] / r } else { 0.0 };
+        for k in 0..D {
+            acc.dv[k] *= gi;
+        }
+        acc.de = gi * acc.de - g.n * p.p[i] / p.rho[i] * vr_over_r;
+        acc.drho = acc.drho / gi - g.n * p.rho[i] * vr_over_r;
+        acc.divv += g.n * vr_over_r;
+    }
+    acc
+}
