@@ -6,8 +6,15 @@
 //! `v(n+1/2) = v(n) + dt/2 a(n)`, `x(n+1) = x(n) + dt v(n+1/2)`, then the rates at n+1 are
 //! evaluated with the predicted `v*, rho*, e* = (.)(n+1/2) + dt/2 (rate at n)`, and
 //! `(.)(n+1) = (.)(n+1/2) + dt/2 (rate at n+1)`. Density and energy are advanced the same way,
-//! except that with summation density the density is not integrated: it is the summation
-//! at x(n+1) computed by the evaluation.
+//! except that with a kernel-sum density the density is not integrated: it is the sum at
+//! x(n+1) computed by the evaluation. How the density is updated is the scheme's
+//! [`DensityPlan`] ([`SchemeParams::density_plan`]), which the loop follows.
+//!
+//! The loop calls, and decides nothing of: the scheme's rates ([`SchemeParams::rates`]),
+//! the boundaries' ghosts, force and crossing rules ([`crate::engine::boundary`]), the
+//! burn model ([`detonation::burn_state`], [`detonation::hold_unburnt`]), the step control
+//! ([`crate::engine::step_control`]) and the quasi-1D bookkeeping
+//! ([`crate::engine::geometry`]).
 
 use crate::engine::boundary::{self, Plane, WallRepulsion};
 use crate::engine::neighbors::{self, Grid, NeighbourList};
@@ -566,3 +573,6 @@ impl<const D: usize> Simulation<D> {
         self.materials[mat].eos.pressure(rho, e)
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,9 +1,11 @@
 //! Cell-linked-list neighbour search, O(N) per step.
 //!
 //! **Support convention** (used everywhere in the code): particles `i` and `j` interact when
-//! `r_ij < 2 max(h_i, h_j)`, through the symmetrised kernel
-//! `W_ij = (W(r_ij, h_i) + W(r_ij, h_j))/2` (Hernquist & Katz 1989), symmetric in `i` and
-//! `j` so that momentum and energy are conserved pairwise; the artificial viscosity uses
+//! `r_ij < 2 max(h_i, h_j)`, through a kernel symmetric in `i` and `j` so that momentum and
+//! energy are conserved pairwise: by default the mean kernel
+//! `W_ij = (W(r_ij, h_i) + W(r_ij, h_j))/2` (Hernquist & Katz 1989), or with
+//! `pair_kernel = "max_h"` the kernel of the larger `h`, `W(r_ij, max(h_i, h_j))`, whose
+//! support is exactly this one ([`crate::physics::scheme::PairKernel`]); the artificial viscosity uses
 //! `h_ij = (h_i + h_j)/2` as in eq. (16). The neighbour count that drives the smoothing
 //! length (paper section 4.4) is the number of particles within the particle's own support
 //! `2 h_i`, self included, as in the paper; every one of them interacts with it.
