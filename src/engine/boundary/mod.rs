@@ -291,6 +291,67 @@ mod tests {
         assert_eq!(ghosts(FaceKind::Wall), ghosts(FaceKind::Symmetry));
     }
 
+    /// Each kind's rules: which mirror, which repel, what a crossing does, what distance
+    /// new particles keep.
+    #[test]
+    fn face_kinds_carry_their_rules() {
+        use FaceKind::*;
+        assert_eq!(
+            [Open, Symmetry, NoSlip, Wall].map(|k| (k.mirrors(), k.repels(), k.on_crossing())),
+            [
+                (false, false, Crossing::Leave),
+                (true, false, Crossing::Reflect),
+                (true, false, Crossing::Reflect),
+                (true, true, Crossing::Stop),
+            ]
+        );
+        assert_eq!(Wall.keep_clear(0.5), 0.5);
+        assert_eq!(Symmetry.keep_clear(0.5), 0.0);
+    }
+
+    /// The wall repulsion on one particle at half its range from a lower wall, moving
+    /// toward it at 1 m/s, computed by hand: `r0 = h/6`, `D = 1 m^2/s^2` (no explosive,
+    /// sound speed below 1 m/s), the force `D (2^12 - 2^4)/r` into the fluid, the step
+    /// limit `xi sqrt(r/a)` (below `r0/sqrt(8 D)`), and the power `m a v`.
+    #[test]
+    fn wall_repulsion_force_step_limit_and_power_by_hand() {
+        let h = 0.06;
+        let mut p = Particles::from_seeds(
+            &[Seed {
+                x: [0.005],
+                v: [-1.0],
+                m: 2.0,
+                rho: 1.0,
+                e: 1.0,
+                h,
+                mat: 0,
+                t_burn: f64::INFINITY,
+            }],
+            &[],
+        );
+        p.c[0] = 0.0;
+        let wall = [Plane {
+            axis: 0,
+            pos: 0.0,
+            upper: false,
+            kind: FaceKind::Wall,
+        }];
+        let mut rates = vec![crate::physics::scheme::Rates::<1>::default()];
+        let mut w = WallRepulsion::default();
+        w.apply(&wall, &p, &[], 0.3, &mut rates);
+        assert!((w.range() - 0.01).abs() < 1e-15);
+        let a = (4096.0 - 16.0) / 0.005;
+        assert!((rates[0].dv[0] - a).abs() < 1e-9 * a);
+        let (dt, who) = w.step_limit();
+        let want = 0.3 * (0.005 / a).sqrt();
+        assert!(want < 0.01 / 8f64.sqrt());
+        assert!(
+            (dt - want).abs() < 1e-12 * want && who == 0,
+            "{dt} vs {want}"
+        );
+        assert!((w.power() + 2.0 * a).abs() < 1e-9 * a);
+    }
+
     #[test]
     fn far_particles_get_no_ghost() {
         let mut p = Particles::from_seeds(&[seed([0.5, 0.5], [0.0, 0.0])], &[]);
