@@ -28,7 +28,10 @@ use crate::physics::scheme::{self, DensityPlan, Rates, SchemeParams};
 use crate::vector::Vector;
 use serde::{Deserialize, Serialize};
 
-pub use crate::engine::step_control::{self, StepParams};
+use crate::engine::step_control;
+
+/// The stepping parameters, defined with the step control.
+pub use crate::engine::step_control::StepParams;
 
 /// Counters of the safeguards that changed the solution (reported in the summary).
 #[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq)]

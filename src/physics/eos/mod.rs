@@ -265,14 +265,6 @@ mod tests {
 
     #[test]
     fn toml_round_trip_and_name_is_tag() {
-        let all: [Eos; 5] = [
-            IdealGas::default().into(),
-            Jwl::default().into(),
-            WaterPoly::default().into(),
-            MieGruneisen::default().into(),
-            Inert::default().into(),
-        ];
-        assert_eq!(Eos::defaults(), all.to_vec());
         for eos in Eos::defaults() {
             let s = toml::to_string(&eos).unwrap();
             assert!(
@@ -284,22 +276,25 @@ mod tests {
         }
     }
 
-    /// The gases are the ideal gas and the detonation products (the list `is_gas` was
-    /// before each model answered it), and only the inert material is inert.
+    /// Of the paper's models, the gases are the ideal gas and the detonation products (the
+    /// list `is_gas` was before each model answered it), and only the inert material is
+    /// inert.
     #[test]
     fn gases_and_inert_are_the_models_answers() {
-        let gases: Vec<&str> = Eos::defaults()
-            .iter()
-            .filter(|m| m.is_gas())
-            .map(|m| m.name())
-            .collect();
-        assert_eq!(gases, ["ideal_gas", "jwl"]);
-        let inert: Vec<&str> = Eos::defaults()
-            .iter()
-            .filter(|m| m.is_inert())
-            .map(|m| m.name())
-            .collect();
-        assert_eq!(inert, ["inert"]);
+        let paper = [
+            ("ideal_gas", true, false),
+            ("jwl", true, false),
+            ("water_poly", false, false),
+            ("mie_gruneisen", false, false),
+            ("inert", false, true),
+        ];
+        for (name, gas, inert) in paper {
+            let m = Eos::defaults()
+                .into_iter()
+                .find(|m| m.name() == name)
+                .unwrap();
+            assert_eq!((m.is_gas(), m.is_inert()), (gas, inert), "{name}");
+        }
     }
 
     #[test]
