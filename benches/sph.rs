@@ -7,5 +7,8 @@ fn main() {
     } else {
         20
     };
-    blastsph::job::bench::print_lattice_bench(&[10_000, 100_000], steps).unwrap();
+    print!(
+        "{}",
+        blastsph::job::bench::lattice_bench(&[10_000, 100_000], steps)
+    );
 }

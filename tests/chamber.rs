@@ -3,9 +3,10 @@
 //! every chamber run must get right (conservation, no particle leaving the chamber, exact
 //! material masses from the layer geometry).
 
+use blastsph::job::observer::NoObserver;
 use blastsph::job::sweep::{self, Point};
+use blastsph::measure::summary::{Status, Summary};
 use blastsph::setup::case::CaseSource;
-use serde_json::Value;
 
 /// Cells per axis of the quarter chamber in these tests (the paper: 100).
 const CELLS: usize = 50;
@@ -17,7 +18,7 @@ const CELLS: usize = 50;
 /// runs them at 100 x 100).
 const WATER: [f64; 3] = [1.0, 1.4, 1.8];
 
-fn runs() -> (Value, Vec<Value>) {
+fn runs() -> (Summary, Vec<Summary>) {
     let out = std::env::temp_dir().join(format!("blastsph-chamber-test-{}", std::process::id()));
     let src = CaseSource::resolve("chamber-contact").unwrap();
     let mut points = vec![Point {
@@ -37,14 +38,20 @@ fn runs() -> (Value, Vec<Value>) {
     let jobs = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .clamp(1, 4);
-    let mut s = sweep::run_all(&src, &points, &out, jobs, threads).unwrap();
+    let mut s = sweep::run_all(&src, &points, &out, jobs, threads, &NoObserver).unwrap();
     let _ = std::fs::remove_dir_all(&out);
     let air = s.remove(0);
     (air, s)
 }
 
-fn gauge(s: &Value, k: usize, what: &str) -> f64 {
-    s["gauges"][k][what].as_f64().unwrap_or(f64::NAN)
+/// Gauge `k`'s peak pressure, Pa (NaN when missing).
+fn peak(s: &Summary, k: usize) -> f64 {
+    s.gauge_peak(k)
+}
+
+/// Gauge `k`'s arrival time, s (NaN when missing).
+fn arrival(s: &Summary, k: usize) -> f64 {
+    s.gauge_arrival(k)
 }
 
 #[test]
@@ -56,56 +63,54 @@ fn water_mitigates_the_blast_in_the_chamber() {
         println!(
             "water {w}: {} drift {:+.3e} p_eq {:?} settled {} at {:?} s, spread {:?}, gas \
              volume average {:?} | peaks {:?} | arrivals {:?} | wall {:?} s",
-            s["status"],
-            s["energy_drift"].as_f64().unwrap_or(f64::NAN),
-            s["equilibrium_p"].as_f64(),
-            s["equilibrium"]["settled"],
-            s["equilibrium"]["t"].as_f64(),
-            s["equilibrium"]["spread"].as_f64(),
-            s["equilibrium"]["gas_volume_average_p"].as_f64(),
-            (0..4).map(|k| gauge(s, k, "peak_p")).collect::<Vec<_>>(),
-            (0..4).map(|k| gauge(s, k, "arrival_t")).collect::<Vec<_>>(),
-            s["wall_s"].as_f64(),
+            s.status,
+            s.energy_drift,
+            s.equilibrium_p(),
+            s.equilibrium().map(|e| e.settled),
+            s.equilibrium().and_then(|e| e.t),
+            s.equilibrium().and_then(|e| e.spread),
+            s.equilibrium().and_then(|e| e.gas_volume_average_p),
+            (0..4).map(|k| peak(s, k)).collect::<Vec<_>>(),
+            (0..4).map(|k| arrival(s, k)).collect::<Vec<_>>(),
+            s.wall_s,
         );
     }
     for (s, w) in std::iter::once((&air, 0.0)).chain(water.iter().zip(WATER)) {
         let label = format!("water {w}");
-        assert_eq!(s["status"], "completed", "{label}: {}", s["error"]);
-        // energy conserved within 2 % (the issue's bound), no particle outside the chamber
-        let drift = s["energy_drift"].as_f64().unwrap();
+        assert_eq!(s.status, Status::Completed, "{label}: {:?}", s.error);
+        // energy conserved within 2 % (the bound required of every chamber run), no
+        // particle outside the chamber
+        let drift = s.energy_drift;
         assert!(drift.abs() < 0.02, "{label}: energy drift {drift}");
-        assert_eq!(s["escaped_particles"], 0, "{label}");
+        assert_eq!(s.escaped_particles, 0, "{label}");
         // the masses follow from the layer geometry (interfaces on cell edges)
-        let m = &s["mass_by_material"];
+        let m = &s.mass_by_material;
         let tnt = 1630.0 * a * a;
-        assert!(
-            (m["tnt"].as_f64().unwrap() - tnt).abs() < 1e-9 * tnt,
-            "{label}"
-        );
+        assert!((m["tnt"] - tnt).abs() < 1e-9 * tnt, "{label}");
         if w > 0.0 {
             let edge = a * (1.0 + w);
             let mw = 1000.0 * (edge * edge - a * a);
             assert!(
-                (m["water"].as_f64().unwrap() - mw).abs() < 1e-9 * mw,
+                (m["water"] - mw).abs() < 1e-9 * mw,
                 "{label}: water mass {} vs {mw}",
                 m["water"]
             );
         }
         assert!(
-            s["equilibrium_p"].as_f64().is_some_and(|p| p > 1.0e5),
+            s.equilibrium_p().is_some_and(|p| p > 1.0e5),
             "{label}: no equilibrium pressure"
         );
     }
-    let p_air = air["equilibrium_p"].as_f64().unwrap();
+    let p_air = air.equilibrium_p().unwrap();
     for (s, w) in water.iter().zip(WATER) {
         // water lowers the equilibrium gas pressure
-        let p = s["equilibrium_p"].as_f64().unwrap();
+        let p = s.equilibrium_p().unwrap();
         assert!(
             p < p_air,
             "water {w}: p_eq {p} not below the no-water {p_air}"
         );
         // and the peak at the nearest gauge (0, 0.1)
-        let (pk, pk_air) = (gauge(s, 0, "peak_p"), gauge(&air, 0, "peak_p"));
+        let (pk, pk_air) = (peak(s, 0), peak(&air, 0));
         assert!(
             pk < pk_air,
             "water {w}: nearest peak {pk} not below {pk_air}"
@@ -119,12 +124,12 @@ fn water_mitigates_the_blast_in_the_chamber() {
     // 1 cm, about 5 us for the air shock driven by the shell (measured at 1.5-1.8 km/s; the
     // air shock at about 2 km/s). On this grid the smeared front of the air next to the
     // water decides (measured 20.3 / 22.7 / 19.7 us behind water 1.0 / 1.4 / 1.8).
-    let n = air["gauges"].as_array().unwrap().len();
+    let n = air.gauges.len();
     for k in 0..n {
-        let t_air = gauge(&air, k, "arrival_t");
+        let t_air = arrival(&air, k);
         let mut prev = t_air;
         for (s, w) in water.iter().zip(WATER) {
-            let t = gauge(s, k, "arrival_t");
+            let t = arrival(s, k);
             assert!(
                 t > t_air,
                 "gauge {k}: arrival {t} behind water {w} not later than without water {t_air}"
@@ -176,17 +181,19 @@ fn split_run(density: &str) {
         label: "split".into(),
         overrides,
     }];
-    let s = sweep::run_all(&src, &points, &out, 1, 1).unwrap().remove(0);
+    let s = sweep::run_all(&src, &points, &out, 1, 1, &NoObserver)
+        .unwrap()
+        .remove(0);
     let _ = std::fs::remove_dir_all(&out);
-    assert_eq!(s["status"], "completed", "{}", s["error"]);
-    let splits = s["counters"]["splits"].as_u64().unwrap();
+    assert_eq!(s.status, Status::Completed, "{:?}", s.error);
+    let splits = s.counters.splits;
     assert!(splits >= 1, "no split");
-    assert_eq!(s["particles"].as_u64().unwrap(), 400 + 3 * splits);
-    assert!(s["mass_drift"].as_f64().unwrap().abs() < 1e-12);
+    assert_eq!(s.particles as u64, 400 + 3 * splits);
+    assert!(s.mass_drift.abs() < 1e-12);
     let tnt = 1630.0 * 0.025 * 0.025;
-    let m = s["mass_by_material"]["tnt"].as_f64().unwrap();
+    let m = s.mass_by_material["tnt"];
     assert!((m - tnt).abs() < 1e-12 * tnt, "{m}");
-    let drift = s["energy_drift"].as_f64().unwrap();
+    let drift = s.energy_drift;
     assert!(drift.abs() < 1e-3, "energy drift {drift}");
-    assert_eq!(s["escaped_particles"], 0);
+    assert_eq!(s.escaped_particles, 0);
 }

@@ -1,5 +1,6 @@
 //! The command-line program: built-in cases, errors on bad input, outputs.
 
+use blastsph::measure::summary::Summary;
 use std::process::Command;
 
 fn blastsph() -> Command {
@@ -90,6 +91,7 @@ fn run_writes_all_outputs() {
     ] {
         assert!(dir.path().join(f).exists(), "{f} missing");
     }
+    // the file keeps the keys it always had (other tools read it) ...
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
             .unwrap();
@@ -107,8 +109,10 @@ fn run_writes_all_outputs() {
     ] {
         assert!(s.get(k).is_some(), "summary lacks {k}");
     }
-    let g = &s["gauges"][0];
-    assert!(g["peak_p"].as_f64().unwrap() > 0.1 && g["arrival_t"].as_f64().is_some());
+    // ... and reads back as the typed summary
+    let s = Summary::read(&dir.path().join("summary.json")).unwrap();
+    let g = &s.gauges[0];
+    assert!(g.peak_p.unwrap() > 0.1 && g.arrival_t.is_some());
     let csv = std::fs::read_to_string(dir.path().join("final.csv")).unwrap();
     assert!(csv.starts_with("x,vx,m,rho,p,e,h,material"));
     assert!(!std::fs::read_dir(dir.path()).unwrap().any(|e| e

@@ -2,6 +2,7 @@
 
 use blastsph::exact::riemann::{Primitive, RiemannProblem};
 use blastsph::job::run::{run, RunOptions};
+use blastsph::measure::summary::{SedovCheck, Verification};
 use blastsph::measure::verify;
 use blastsph::setup::case::CaseSource;
 
@@ -52,7 +53,7 @@ fn sod_matches_exact_riemann_solution_and_converges() {
         let r = run_1d("sod", &[&format!("particles.n={n}")]);
         let (l1, _, _) =
             verify::riemann_l1(&r.sim.particles, &sod(), 0.5, r.sim.t, [0.05, 0.95]).unwrap();
-        let drift = r.summary["energy_drift"].as_f64().unwrap();
+        let drift = r.summary.energy_drift;
         assert!(drift.abs() < 0.005, "energy drift {drift}");
         assert!((r.sim.t - 0.2).abs() < 1e-12);
         println!("sod n={n}: L1(rho) = {l1:.5}, energy drift {drift:.2e}");
@@ -85,8 +86,16 @@ fn liu_book_shock_tube_matches_exact_solution() {
         verify::riemann_l1(&r.sim.particles, &prob, 0.0, r.sim.t, [-0.4, 0.4]).unwrap();
     println!("sod-liu: L1 rho {l1:.4}, u {l1u:.4}, p {l1p:.4}");
     assert!(l1 < 0.05 && l1u < 0.05 && l1p < 0.05);
-    let drift = r.summary["energy_drift"].as_f64().unwrap();
+    let drift = r.summary.energy_drift;
     assert!(drift.abs() < 0.005, "energy drift {drift}");
+}
+
+/// The Sedov block of a summary's verification (the test fails without one).
+fn sedov_check(v: &Option<Verification>) -> &SedovCheck {
+    match v {
+        Some(Verification::Sedov(c)) => c,
+        other => panic!("no Sedov comparison: {other:?}"),
+    }
 }
 
 /// Same state after some steps with 1 and 2 threads (gather form, deterministic order).
@@ -163,8 +172,8 @@ fn tnt_slab_with_rigid_wall_matches_taylor_wave() {
                 "t={t}: front {}",
                 m.front_x
             );
-            // wall plateau against 8/27 p_CJ (gamma 3) as the issue states, and the exact
-            // plateau of the gamma = 2.73 wave
+            // wall plateau against 8/27 p_CJ, the textbook wall plateau of a gamma = 3
+            // Taylor wave, and the exact plateau of the gamma = 2.73 wave
             assert!(
                 (m.plateau_p / (8.0 / 27.0 * m.p_cj) - 1.0).abs() < 0.15,
                 "t={t}: plateau {}",
@@ -221,14 +230,22 @@ fn summation_density_is_the_state_density() {
 #[test]
 fn sedov1d_shock_radius_matches_similarity_solution() {
     let r = run_1d("sedov1d", &[]);
-    let v = &r.summary["verification"];
-    let err = v["r_shock_rel_error"].as_f64().unwrap();
-    let peak = v["rho_peak_sph"].as_f64().unwrap();
+    let v = sedov_check(&r.summary.verification);
+    let err = v.r_shock_rel_error;
+    let peak = v.rho_peak_sph;
     println!("sedov1d: r_shock error {err:+.4}, rho peak {peak:.3}");
     assert!(err.abs() < 0.03, "shock radius error {err}");
     assert!(peak > 4.5 && peak < 6.5, "density peak {peak}");
-    let drift = r.summary["energy_drift"].as_f64().unwrap();
+    let drift = r.summary.energy_drift;
     assert!(drift.abs() < 0.005, "energy drift {drift}");
+}
+
+/// The Sedov block of a summary's verification (the test fails without one).
+fn sedov_check(v: &Option<Verification>) -> &SedovCheck {
+    match v {
+        Some(Verification::Sedov(c)) => c,
+        other => panic!("no Sedov comparison: {other:?}"),
+    }
 }
 
 /// Sedov-Taylor blast in 2D (quarter plane) and 3D (octant) against the similarity solution
@@ -236,13 +253,10 @@ fn sedov1d_shock_radius_matches_similarity_solution() {
 /// behind the shock well above the ambient density.
 fn sedov<const D: usize>(case: &str, tol: f64) {
     let v = run_case::<D>(case, &[]).summary;
-    let ver = &v["verification"];
-    let err = ver["r_shock_rel_error"].as_f64().unwrap();
-    let (rpk, rs) = (
-        ver["r_peak_sph"].as_f64().unwrap(),
-        ver["r_shock_sph"].as_f64().unwrap(),
-    );
-    let peak = ver["rho_peak_sph"].as_f64().unwrap();
+    let ver = sedov_check(&v.verification);
+    let err = ver.r_shock_rel_error;
+    let (rpk, rs) = (ver.r_peak_sph, ver.r_shock_sph);
+    let peak = ver.rho_peak_sph;
     println!(
         "{case}: shock radius error {err:+.4}, peak {peak:.2} at r = {rpk:.4} (shock {rs:.4})"
     );
@@ -251,7 +265,7 @@ fn sedov<const D: usize>(case: &str, tol: f64) {
         rpk < rs && peak > 2.5,
         "{case}: no density peak behind the shock"
     );
-    assert!(v["energy_drift"].as_f64().unwrap().abs() < 0.005);
+    assert!(v.energy_drift.abs() < 0.005);
 }
 
 #[test]
@@ -389,16 +403,14 @@ fn tnt_expanding_into_air_runs_cleanly() {
 #[test]
 fn underwater_explosion_peaks_follow_cole() {
     let r = run_1d("undex-sphere", &[]);
-    let peaks = r.summary["verification"]["peaks"]
-        .as_array()
-        .unwrap()
-        .clone();
+    let peaks = match &r.summary.verification {
+        Some(Verification::Cole(c)) => c.peaks.clone(),
+        other => panic!("no comparison with Cole's law: {other:?}"),
+    };
     assert_eq!(peaks.len(), 7);
     for p in &peaks {
-        let (ra, ratio) = (
-            p["r_over_a"].as_f64().unwrap(),
-            p["ratio"].as_f64().unwrap(),
-        );
+        let (ra, ratio) = (p.r_over_a, p.ratio);
+        assert!(ra.is_finite() && ratio.is_finite(), "{p:?}");
         println!("R/a = {ra:5.1}: SPH/Cole = {ratio:.3}");
         if (10.0 - 1e-9..=25.0 + 1e-9).contains(&ra) {
             assert!((ratio - 1.0).abs() < 0.2, "R/a = {ra}: ratio {ratio}");

@@ -105,29 +105,51 @@ pub fn measure(n: usize, steps: usize) -> Throughput {
     }
 }
 
-/// Prints the lattice benchmark table.
-pub fn print_lattice_bench(ns: &[usize], steps: usize) -> anyhow::Result<()> {
-    println!(
-        "2D lattice benchmark, {} threads, {} cores",
-        rayon::current_num_threads(),
-        std::thread::available_parallelism()
+/// The lattice benchmark: one measurement per particle count, with the machine's threads
+/// and cores. Its `Display` is the table the command line prints.
+#[derive(Debug, Clone)]
+pub struct LatticeBench {
+    /// Worker threads used.
+    pub threads: usize,
+    /// Cores of the machine.
+    pub cores: usize,
+    pub rows: Vec<Throughput>,
+}
+
+/// Measures the lattices of about `ns` particles, `steps` steps each.
+pub fn lattice_bench(ns: &[usize], steps: usize) -> LatticeBench {
+    LatticeBench {
+        threads: rayon::current_num_threads(),
+        cores: std::thread::available_parallelism()
             .map(|n| n.get())
-            .unwrap_or(1)
-    );
-    println!(
-        "{:>10} {:>18} {:>18} {:>14} {:>18}",
-        "particles", "particle-steps/s", "pairs/s", "pairs/part.", "grid+count/s"
-    );
-    for &n in ns {
-        let t = measure(n, steps);
-        println!(
-            "{:>10} {:>18.3e} {:>18.3e} {:>14.1} {:>18.2}",
-            t.particles,
-            t.particle_steps_per_s,
-            t.pairs_per_s,
-            t.pairs_per_particle,
-            t.neighbour_builds_per_s
-        );
+            .unwrap_or(1),
+        rows: ns.iter().map(|&n| measure(n, steps)).collect(),
     }
-    Ok(())
+}
+
+impl std::fmt::Display for LatticeBench {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "2D lattice benchmark, {} threads, {} cores",
+            self.threads, self.cores
+        )?;
+        writeln!(
+            f,
+            "{:>10} {:>18} {:>18} {:>14} {:>18}",
+            "particles", "particle-steps/s", "pairs/s", "pairs/part.", "grid+count/s"
+        )?;
+        for t in &self.rows {
+            writeln!(
+                f,
+                "{:>10} {:>18.3e} {:>18.3e} {:>14.1} {:>18.2}",
+                t.particles,
+                t.particle_steps_per_s,
+                t.pairs_per_s,
+                t.pairs_per_particle,
+                t.neighbour_builds_per_s
+            )?;
+        }
+        Ok(())
+    }
 }

@@ -2,10 +2,11 @@
 //! writes a report folder (`report.md` with the paper's published numbers beside ours, and
 //! the figures as PNG).
 
+use crate::job::observer::RunObserver;
 use crate::job::sweep::{self, Point};
+use crate::measure::summary::{Summary, Verification};
 use crate::output::plot::{Plot, Series};
 use crate::setup::case::CaseSource;
-use serde_json::Value;
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -54,8 +55,9 @@ fn job(key: &'static str, case: &'static str, label: &str, set: Vec<String>) -> 
     }
 }
 
-/// Runs everything and writes `report.md`; returns its path.
-pub fn reproduce(opts: &PaperOptions) -> anyhow::Result<PathBuf> {
+/// Runs everything, reporting each run's start and end to `obs`, and writes `report.md`;
+/// returns its path.
+pub fn reproduce(opts: &PaperOptions, obs: &dyn RunObserver) -> anyhow::Result<PathBuf> {
     let started = Instant::now();
     std::fs::create_dir_all(&opts.out)?;
     let cs = |extra: &[String]| {
@@ -101,12 +103,12 @@ pub fn reproduce(opts: &PaperOptions) -> anyhow::Result<PathBuf> {
         .iter()
         .map(|&k| (src_of(jobs[k].case), jobs[k].point.clone()))
         .collect();
-    let res = sweep::run_many(&runs, &opts.out.join("runs"), opts.jobs, opts.threads)?;
-    let mut summaries: Vec<Option<Value>> = vec![None; jobs.len()];
+    let res = sweep::run_many(&runs, &opts.out.join("runs"), opts.jobs, opts.threads, obs)?;
+    let mut summaries: Vec<Option<Summary>> = vec![None; jobs.len()];
     for (k, s) in order.into_iter().zip(res) {
         summaries[k] = Some(s);
     }
-    let get = |key: &str| -> Vec<(&Job, &Value)> {
+    let get = |key: &str| -> Vec<(&Job, &Summary)> {
         jobs.iter()
             .zip(&summaries)
             .filter(|(j, _)| j.key == key)
@@ -158,15 +160,16 @@ fn rel(run_label: &str, file: &str) -> String {
     format!("runs/{}/{file}", sweep::folder_name(run_label))
 }
 
-fn f(v: &Value) -> f64 {
-    v.as_f64().unwrap_or(f64::NAN)
+/// A number that may be missing, NaN when it is.
+fn f(v: Option<f64>) -> f64 {
+    v.unwrap_or(f64::NAN)
 }
 
 fn verification_section(
     md: &mut String,
-    wall: &[(&Job, &Value)],
-    free: &[(&Job, &Value)],
-    undex: &[(&Job, &Value)],
+    wall: &[(&Job, &Summary)],
+    free: &[(&Job, &Summary)],
+    undex: &[(&Job, &Summary)],
 ) {
     let _ = writeln!(md, "## Section 5: verification\n");
     let _ = writeln!(
@@ -176,17 +179,21 @@ fn verification_section(
          | run | peak / p_CJ | front x (m) | exact front (m) | plateau / exact | L1(p) rel | status |\n|---|---|---|---|---|---|---|"
     );
     for (j, s) in wall.iter().chain(free) {
-        let m = &s["verification"]["metrics"];
+        let m = match &s.verification {
+            Some(Verification::Taylor(c)) => Some(c.metrics),
+            _ => None,
+        };
+        let m = |what: fn(&crate::measure::verify::SlabMetrics) -> f64| f(m.as_ref().map(what));
         let _ = writeln!(
             md,
             "| {} | {:.3} | {:.4} | {:.4} | {:.3} | {:.3} | {} |",
             j.point.label,
-            f(&m["peak_p"]) / f(&m["p_cj"]),
-            f(&m["front_x"]),
-            f(&m["front_exact"]),
-            f(&m["plateau_p"]) / f(&m["plateau_exact"]),
-            f(&m["l1_rel"]),
-            s["status"].as_str().unwrap_or("?")
+            m(|m| m.peak_p) / m(|m| m.p_cj),
+            m(|m| m.front_x),
+            m(|m| m.front_exact),
+            m(|m| m.plateau_p) / m(|m| m.plateau_exact),
+            m(|m| m.l1_rel),
+            s.status
         );
     }
     for (j, _) in wall.iter().chain(free) {
@@ -207,15 +214,19 @@ fn verification_section(
         "### Spherical underwater explosion (Fig. 5)\n\n| gauge | R/a | SPH peak (MPa) | Cole (MPa) | SPH/Cole |\n|---|---|---|---|---|"
     );
     for (j, s) in undex {
-        for r in s["verification"]["peaks"].as_array().into_iter().flatten() {
+        let peaks = match &s.verification {
+            Some(Verification::Cole(c)) => &c.peaks[..],
+            _ => &[],
+        };
+        for r in peaks {
             let _ = writeln!(
                 md,
                 "| {} | {:.1} | {:.2} | {:.2} | {:.3} |",
-                r["gauge"].as_str().unwrap_or(""),
-                f(&r["r_over_a"]),
-                f(&r["peak_sph"]) / 1e6,
-                f(&r["peak_cole"]) / 1e6,
-                f(&r["ratio"])
+                r.gauge,
+                r.r_over_a,
+                r.peak_sph / 1e6,
+                r.peak_cole / 1e6,
+                r.ratio
             );
         }
         let _ = writeln!(
@@ -234,34 +245,41 @@ fn verification_section(
 }
 
 /// Gauge names of a summary in order.
-fn gauge_names(s: &Value) -> Vec<String> {
-    s["gauges"]
-        .as_array()
-        .into_iter()
-        .flatten()
-        .map(|g| g["name"].as_str().unwrap_or("?").to_string())
-        .collect()
+fn gauge_names(s: &Summary) -> Vec<String> {
+    s.gauges.iter().map(|g| g.name.clone()).collect()
 }
 
-fn gauge_value(s: &Value, k: usize, what: &str) -> f64 {
-    f(&s["gauges"][k][what])
+/// Gauge `k`'s peak pressure, Pa.
+fn peak(s: &Summary, k: usize) -> f64 {
+    s.gauge_peak(k)
+}
+
+/// Gauge `k`'s arrival time, s.
+fn arrival(s: &Summary, k: usize) -> f64 {
+    s.gauge_arrival(k)
+}
+
+/// Displays like the JSON value of an optional flag: `true`, `false` or `null`.
+fn flag(b: Option<bool>) -> String {
+    b.map_or("null".into(), |b| b.to_string())
 }
 
 fn chamber_section(
     md: &mut String,
     out: &Path,
-    air: &[(&Job, &Value)],
-    contact: &[(&Job, &Value)],
-    gap: &[(&Job, &Value)],
+    air: &[(&Job, &Summary)],
+    contact: &[(&Job, &Summary)],
+    gap: &[(&Job, &Summary)],
 ) -> anyhow::Result<()> {
     let _ = writeln!(md, "## Section 7: TNT in a rigidly confined chamber\n");
     let Some((aj, a)) = air.first() else {
         let _ = writeln!(md, "(the no-water run is missing)");
         return Ok(());
     };
-    let p_air = f(&a["equilibrium_p"]);
-    let e0 = f(&a["energy_initial"]);
-    let bracket = &a["equilibrium"]["energy_bracket"];
+    let p_air = f(a.equilibrium_p());
+    let e0 = a.energy_initial;
+    let eq = a.equilibrium();
+    let bracket = eq.and_then(|e| e.energy_bracket);
     let _ = writeln!(
         md,
         "Chamber: quarter model, walls at x = y = L = 0.5 m (REFERENCE.md section 4; the paper \
@@ -277,7 +295,7 @@ fn chamber_section(
          the mean stays within 0.2 of its window mean (`crate::measure::equilibrium`); the \
          run stops there, or at 5 ms with `settled: false` and the mean over the last \
          window.\n",
-        a["particles"]
+        a.particles
     );
     let _ = writeln!(
         md,
@@ -286,14 +304,14 @@ fn chamber_section(
          | energy bracket 0.3 E/A - 0.4 E/A (bar) | {:.1} - {:.1} (within: {}) | (48.3 fits L = 0.525-0.61 m) |\n\
          | total energy E (MJ/m) | {:.3} | - |\n| energy drift | {:+.2e} | - |\n| escaped particles | {} | - |\n",
         p_air / 1e5,
-        a["equilibrium"]["settled"],
-        f(&a["equilibrium"]["t"]) * 1e3,
-        f(&bracket["low"]) / 1e5,
-        f(&bracket["high"]) / 1e5,
-        bracket["within"],
+        flag(eq.map(|e| e.settled)),
+        f(eq.and_then(|e| e.t)) * 1e3,
+        f(bracket.map(|b| b.low)) / 1e5,
+        f(bracket.map(|b| b.high)) / 1e5,
+        flag(bracket.map(|b| b.within)),
         e0 / 1e6,
-        f(&a["energy_drift"]),
-        a["escaped_particles"]
+        a.energy_drift,
+        a.escaped_particles
     );
     let names = gauge_names(a);
     let _ = writeln!(md, "| gauge | peak (MPa) | arrival (us) |\n|---|---|---|");
@@ -301,8 +319,8 @@ fn chamber_section(
         let _ = writeln!(
             md,
             "| {n} | {:.2} | {:.1} |",
-            gauge_value(a, k, "peak_p") / 1e6,
-            gauge_value(a, k, "arrival_t") * 1e6
+            peak(a, k) / 1e6,
+            arrival(a, k) * 1e6
         );
     }
     let _ = writeln!(
@@ -322,12 +340,12 @@ fn chamber_section(
         "| 0 | {:.1} | {} | 100 | 48.3 | 100 | {:+.2e} | {} |",
         p_air / 1e5,
         settled_at(a),
-        f(&a["energy_drift"]),
-        a["status"].as_str().unwrap_or("?")
+        a.energy_drift,
+        a.status
     );
     let mut rows = Vec::new();
     for ((_, s), (w, pp)) in contact.iter().zip(&TABLE4[1..]) {
-        let p = f(&s["equilibrium_p"]);
+        let p = f(s.equilibrium_p());
         rows.push((*w, p / p_air));
         let _ = writeln!(
             md,
@@ -336,8 +354,8 @@ fn chamber_section(
             settled_at(s),
             100.0 * p / p_air,
             100.0 * pp / 48.3,
-            f(&s["energy_drift"]),
-            s["status"].as_str().unwrap_or("?")
+            s.energy_drift,
+            s.status
         );
     }
     // Figs 9 and 10: normalised peaks and arrivals against thickness
@@ -367,23 +385,23 @@ fn chamber_section(
             let _ = write!(
                 row,
                 " {:.3} | {:.3} |",
-                gauge_value(s, k, "peak_p") / gauge_value(a, k, "peak_p"),
-                gauge_value(s, k, "arrival_t") / gauge_value(a, k, "arrival_t")
+                peak(s, k) / peak(a, k),
+                arrival(s, k) / arrival(a, k)
             );
         }
         let _ = writeln!(md, "{row}");
     }
     for (k, n) in names.iter().enumerate() {
-        let pts = |what: &str| -> Vec<(f64, f64)> {
+        let pts = |what: fn(&Summary, usize) -> f64| -> Vec<(f64, f64)> {
             contact
                 .iter()
                 .zip(&TABLE4[1..])
-                .map(|((_, s), (w, _))| (*w, gauge_value(s, k, what) / gauge_value(a, k, what)))
+                .map(|((_, s), (w, _))| (*w, what(s, k) / what(a, k)))
                 .filter(|p| p.1.is_finite())
                 .collect()
         };
-        peak_plot = peak_plot.series(Series::line_markers(n.clone(), pts("peak_p")));
-        arr_plot = arr_plot.series(Series::line_markers(n.clone(), pts("arrival_t")));
+        peak_plot = peak_plot.series(Series::line_markers(n.clone(), pts(peak)));
+        arr_plot = arr_plot.series(Series::line_markers(n.clone(), pts(arrival)));
     }
     let eq_pts: Vec<(f64, f64)> = rows.iter().map(|(w, r)| (*w, 100.0 * r)).collect();
     let paper_pts: Vec<(f64, f64)> = TABLE4.iter().map(|(w, p)| (*w, 100.0 * p / 48.3)).collect();
@@ -421,14 +439,14 @@ fn chamber_section(
         "### Air gap before the water (section 7.3, Figs. 13-16)\n\n| gap | water | p_eq (bar) | settled at | normalised (%) | paper (bar) | paper (%) | status |\n|---|---|---|---|---|---|---|---|"
     );
     for ((_, s), (g, w, pb, pc)) in gap.iter().zip(&NON_CONTACT) {
-        let p = f(&s["equilibrium_p"]);
+        let p = f(s.equilibrium_p());
         let _ = writeln!(
             md,
             "| {g} | {w} | {:.1} | {} | {:.1} | {pb} | {pc} | {} |",
             p / 1e5,
             settled_at(s),
             100.0 * p / p_air,
-            s["status"].as_str().unwrap_or("?")
+            s.status
         );
     }
     for (j, _) in gap {
@@ -439,10 +457,9 @@ fn chamber_section(
 }
 
 /// When the run's chamber settled (`2.38 ms`), or `not settled (mean of the last window)`.
-fn settled_at(s: &serde_json::Value) -> String {
-    let e = &s["equilibrium"];
-    match (e["settled"].as_bool(), e["t"].as_f64()) {
-        (Some(true), Some(t)) => format!("{:.2} ms", t * 1e3),
+fn settled_at(s: &Summary) -> String {
+    match s.equilibrium().map(|e| (e.settled, e.t)) {
+        Some((true, Some(t))) => format!("{:.2} ms", t * 1e3),
         _ => "not settled (mean of the last window)".into(),
     }
 }
@@ -479,13 +496,14 @@ fn discussion(
     md: &mut String,
     p_air: f64,
     rows: &[(f64, f64)],
-    gap: &[(&Job, &Value)],
-    air: &Value,
-    contact: &[(&Job, &Value)],
+    gap: &[(&Job, &Summary)],
+    air: &Summary,
+    contact: &[(&Job, &Summary)],
 ) {
     let _ = writeln!(md, "### Where we differ from the paper, and why\n");
-    let b = &air["equilibrium"]["energy_bracket"];
-    let (lo, hi) = (f(&b["low"]), f(&b["high"]));
+    let eq = air.equilibrium();
+    let b = eq.and_then(|e| e.energy_bracket);
+    let (lo, hi) = (f(b.map(|b| b.low)), f(b.map(|b| b.high)));
     let where_ = if p_air < lo {
         "below"
     } else if p_air > hi {
@@ -510,8 +528,8 @@ fn discussion(
         100.0 * (p_air / 48.3e5 - 1.0),
         lo / 1e5,
         hi / 1e5,
-        f(&air["equilibrium"]["gas_volume_average_p"]) / 1e5,
-        f(&air["equilibrium"]["kinetic_fraction"]),
+        f(eq.and_then(|e| e.gas_volume_average_p)) / 1e5,
+        f(eq.and_then(|e| e.kinetic_fraction)),
     );
     if let Some(best) = rows
         .iter()
@@ -535,9 +553,7 @@ fn discussion(
             best.0
         );
     }
-    let near_reduced = contact
-        .iter()
-        .all(|(_, s)| gauge_value(s, 0, "peak_p") < gauge_value(air, 0, "peak_p"));
+    let near_reduced = contact.iter().all(|(_, s)| peak(s, 0) < peak(air, 0));
     let _ = writeln!(
         md,
         "- Peak pressures at the nearest gauge are {} by every contact shield (the paper: \
@@ -554,7 +570,7 @@ fn discussion(
             "- {}: {:.1} % of the no-water equilibrium pressure (paper: 16.6 % for water 1, \
              23.6 % for water 2).",
             j.point.label,
-            100.0 * f(&s["equilibrium_p"]) / p_air
+            100.0 * f(s.equilibrium_p()) / p_air
         );
     }
     if !gap.is_empty() {

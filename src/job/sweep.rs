@@ -2,10 +2,11 @@
 //! across the runs, with one table (CSV and Markdown) of every measured quantity normalised
 //! to a reference run (for the chamber: the run without water).
 
+use crate::job::observer::RunObserver;
 use crate::job::run::{self, RunOptions};
+use crate::measure::summary::{finite, Summary};
 use crate::output::files;
 use crate::setup::case::CaseSource;
-use serde_json::Value;
 use std::path::{Path, PathBuf};
 
 /// One run of a study.
@@ -72,7 +73,8 @@ pub fn run_point(
     out: &Path,
     quiet: bool,
     plots: bool,
-) -> anyhow::Result<Value> {
+    obs: &dyn RunObserver,
+) -> anyhow::Result<Summary> {
     let c = src.parse(overrides)?;
     let opts = RunOptions {
         out: out.to_path_buf(),
@@ -81,23 +83,25 @@ pub fn run_point(
         plots,
     };
     Ok(match c.dimension {
-        1 => run::run(src.build::<1>(&c)?, &opts)?.summary,
-        2 => run::run(src.build::<2>(&c)?, &opts)?.summary,
-        _ => run::run(src.build::<3>(&c)?, &opts)?.summary,
+        1 => run::run_with(src.build::<1>(&c)?, &opts, obs)?.summary,
+        2 => run::run_with(src.build::<2>(&c)?, &opts, obs)?.summary,
+        _ => run::run_with(src.build::<3>(&c)?, &opts, obs)?.summary,
     })
 }
 
 /// Runs `points` (and the reference, when given, first in the list) `jobs` at a time,
-/// each with `threads` worker threads. Returns the summaries in order.
+/// each with `threads` worker threads, reporting each run's start and end to `obs`.
+/// Returns the summaries in order.
 pub fn run_all(
     src: &CaseSource,
     points: &[Point],
     out: &Path,
     jobs: usize,
     threads: usize,
-) -> anyhow::Result<Vec<Value>> {
+    obs: &dyn RunObserver,
+) -> anyhow::Result<Vec<Summary>> {
     let runs: Vec<(&CaseSource, Point)> = points.iter().map(|p| (src, p.clone())).collect();
-    run_many(&runs, out, jobs, threads)
+    run_many(&runs, out, jobs, threads, obs)
 }
 
 /// [`run_all`] for runs of different cases: one pool, the runs taken in the given order.
@@ -106,7 +110,8 @@ pub fn run_many(
     out: &Path,
     jobs: usize,
     threads: usize,
-) -> anyhow::Result<Vec<Value>> {
+    obs: &dyn RunObserver,
+) -> anyhow::Result<Vec<Summary>> {
     // check every point's case first: a typo must not cost the runs before it
     for (src, p) in runs {
         src.parse(&p.overrides)?;
@@ -114,7 +119,7 @@ pub fn run_many(
     std::fs::create_dir_all(out)?;
     let jobs = jobs.max(1);
     let next = std::sync::atomic::AtomicUsize::new(0);
-    let results: Vec<std::sync::Mutex<Option<anyhow::Result<Value>>>> =
+    let results: Vec<std::sync::Mutex<Option<anyhow::Result<Summary>>>> =
         runs.iter().map(|_| std::sync::Mutex::new(None)).collect();
     std::thread::scope(|s| {
         for _ in 0..jobs.min(runs.len()) {
@@ -128,26 +133,28 @@ pub fn run_many(
                         break;
                     };
                     let dir = out.join(folder_name(&p.label));
-                    eprintln!(
+                    obs.message(&format!(
                         "  [{}/{}] {} -> {}",
                         k + 1,
                         runs.len(),
                         p.label,
                         dir.display()
-                    );
+                    ));
                     let r = match &pool {
-                        Ok(pool) => pool.install(|| run_point(src, &p.overrides, &dir, true, true)),
+                        Ok(pool) => {
+                            pool.install(|| run_point(src, &p.overrides, &dir, true, true, obs))
+                        }
                         Err(e) => Err(anyhow::anyhow!("cannot start worker threads: {e}")),
                     };
                     if let Ok(v) = &r {
-                        eprintln!(
+                        obs.message(&format!(
                             "  [{}/{}] {} {} in {:.0} s",
                             k + 1,
                             runs.len(),
                             p.label,
-                            v["status"].as_str().unwrap_or("?"),
-                            v["wall_s"].as_f64().unwrap_or(0.0)
-                        );
+                            v.status,
+                            v.wall_s
+                        ));
                     }
                     *results[k].lock().unwrap() = Some(r);
                 }
@@ -179,20 +186,15 @@ pub fn folder_name(label: &str) -> String {
         .collect()
 }
 
-/// The measured quantities of one summary: `(name, value)` in table order.
-pub fn measures(s: &Value) -> Vec<(String, Option<f64>)> {
-    let mut m = vec![("equilibrium_p".to_string(), s["equilibrium_p"].as_f64())];
-    for g in s["gauges"].as_array().into_iter().flatten() {
-        let n = g["name"].as_str().unwrap_or("?");
-        m.push((format!("peak {n}"), g["peak_p"].as_f64()));
-        m.push((format!("arrival {n}"), g["arrival_t"].as_f64()));
-    }
-    m
+/// The measured quantities of one summary: `(name, value)` in table order
+/// ([`Summary::measures`]).
+pub fn measures(s: &Summary) -> Vec<(String, Option<f64>)> {
+    s.measures()
 }
 
 /// A few lines that say what each run did relative to the reference: every measure as a
 /// ratio (equilibrium pressure and peaks: below 1 = mitigated; arrivals: above 1 = delayed).
-pub fn ratio_summary(points: &[Point], summaries: &[Value], reference: &Value) -> Vec<String> {
+pub fn ratio_summary(points: &[Point], summaries: &[Summary], reference: &Summary) -> Vec<String> {
     let refm = measures(reference);
     points
         .iter()
@@ -219,7 +221,7 @@ pub struct Table {
 }
 
 /// Builds the table; `reference` is the summary every measure is normalised to.
-pub fn table(points: &[Point], summaries: &[Value], reference: Option<&Value>) -> Table {
+pub fn table(points: &[Point], summaries: &[Summary], reference: Option<&Summary>) -> Table {
     let names: Vec<String> = summaries
         .first()
         .map(|s| measures(s).into_iter().map(|(n, _)| n).collect())
@@ -262,16 +264,15 @@ pub fn table(points: &[Point], summaries: &[Value], reference: Option<&Value>) -
                 }
             }
             row.push(
-                s["equilibrium"]["settled"]
-                    .as_bool()
-                    .map(|b| b.to_string())
+                s.equilibrium()
+                    .map(|e| e.settled.to_string())
                     .unwrap_or_else(|| "-".into()),
             );
-            row.push(fmt(s["energy_drift"].as_f64()));
-            row.push(s["escaped_particles"].to_string());
-            row.push(s["particles"].to_string());
-            row.push(format!("{:.0}", s["wall_s"].as_f64().unwrap_or(0.0)));
-            row.push(s["status"].as_str().unwrap_or("?").to_string());
+            row.push(fmt(finite(s.energy_drift)));
+            row.push(s.escaped_particles.to_string());
+            row.push(s.particles.to_string());
+            row.push(format!("{:.0}", s.wall_s));
+            row.push(s.status.to_string());
             row
         })
         .collect();
@@ -315,6 +316,7 @@ pub fn default_out(case: &str) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::measure::summary::{GaugeSummary, SettlingSummary, Status};
 
     #[test]
     fn lists_and_ranges() {
@@ -330,12 +332,20 @@ mod tests {
 
     #[test]
     fn table_normalises_by_the_reference() {
-        let s = |p: f64, peak: f64| {
-            serde_json::json!({
-                "equilibrium_p": p,
-                "gauges": [{"name": "A", "peak_p": peak, "arrival_t": 1e-4}],
-                "status": "completed",
-            })
+        let s = |p: f64, peak: f64| Summary {
+            settling: Some(SettlingSummary {
+                equilibrium_p: Some(p),
+                ..Default::default()
+            }),
+            gauges: vec![GaugeSummary {
+                name: "A".into(),
+                position: vec![],
+                peak_p: Some(peak),
+                arrival_t: Some(1e-4),
+                chamber: None,
+            }],
+            status: Status::Completed,
+            ..Default::default()
         };
         let pts = vec![Point {
             label: "w=1".into(),

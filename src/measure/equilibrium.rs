@@ -27,6 +27,10 @@
 //! and 0.4 for air, so `0.3 E / A <= p_eq <= 0.4 E / A` with `E` the total energy and `A`
 //! the chamber area.
 
+use crate::engine::integrate::Simulation;
+use crate::measure::gauges::sample;
+use crate::measure::summary::{finite, EnergyBracket, EquilibriumSummary, SettlingSummary};
+use crate::vector::Vector;
 use serde::{Deserialize, Serialize};
 
 /// What the gauges read for the settling test (case key `equilibrium.reads`).
@@ -267,6 +271,115 @@ impl Monitor {
 /// depth in 2D) holding total energy `energy` (J/m): `(0.3 E/A, 0.4 E/A)`, Pa.
 pub fn energy_bracket(energy: f64, area: f64) -> (f64, f64) {
     (0.3 * energy / area, 0.4 * energy / area)
+}
+
+/// The settling test wired to a run: what each gauge reads for it (`equilibrium.reads`),
+/// the [`Monitor`], and the volume-averaged gas pressure and kinetic energy fraction at
+/// every sample.
+pub struct Watch<const D: usize> {
+    pub monitor: Monitor,
+    /// Gauge positions and the materials each reads for the test.
+    points: Vec<(Vector<D>, Option<Vec<bool>>)>,
+    /// `gas[m]`: material `m` is a gas.
+    gas: Vec<bool>,
+    /// `(volume-averaged gas pressure, kinetic fraction)` per sample.
+    pub gas_avg: Vec<(f64, f64)>,
+}
+
+impl<const D: usize> Watch<D> {
+    /// A watch over `gauges` (name, position, own material mask); `gas[m]` says whether
+    /// material `m` is a gas.
+    pub fn new(
+        params: Settling,
+        gauges: &[(String, Vector<D>, Option<Vec<bool>>)],
+        gas: Vec<bool>,
+    ) -> Self {
+        let points = gauges
+            .iter()
+            .map(|(_, x, mask)| {
+                let reads = match params.reads {
+                    Reads::Gas => Some(gas.clone()),
+                    Reads::Gauges => mask.clone(),
+                };
+                (*x, reads)
+            })
+            .collect();
+        Watch {
+            monitor: Monitor::new(params, gauges.len()),
+            points,
+            gas,
+            gas_avg: Vec::new(),
+        }
+    }
+
+    /// Samples the current state; true when the chamber settled now and the run is to stop
+    /// there (`equilibrium.stop`).
+    pub fn push(&mut self, sim: &Simulation<D>) -> bool {
+        let readings: Vec<f64> = self
+            .points
+            .iter()
+            .map(|(x, mask)| sample(sim, x, mask.as_deref()))
+            .collect();
+        let settled = self.monitor.push(sim.t, &readings) && self.monitor.params.stop;
+        self.gas_avg
+            .push((gas_pressure(sim, &self.gas).0, kinetic_fraction(sim)));
+        settled
+    }
+
+    /// The summary's `equilibrium_p` and `equilibrium` block; `bracket` is the chamber's
+    /// total energy (J/m) and area (m^2) when it holds gas only (the energy bracket applies).
+    pub fn summary(&self, bracket: Option<(f64, f64)>) -> SettlingSummary {
+        let eq = self.monitor.result();
+        let last = self.gas_avg.last();
+        let energy_bracket = bracket.map(|(energy, area)| {
+            let (lo, hi) = energy_bracket(energy, area);
+            let p = eq.map_or(f64::NAN, |e| e.p);
+            let pv = last.map_or(f64::NAN, |g| g.0);
+            EnergyBracket {
+                low: lo,
+                high: hi,
+                within: p >= lo && p <= hi,
+                gas_volume_average_within: pv >= lo && pv <= hi,
+            }
+        });
+        let p = eq.and_then(|e| finite(e.p));
+        SettlingSummary {
+            equilibrium_p: p,
+            equilibrium: EquilibriumSummary {
+                p,
+                t: eq.and_then(|e| finite(e.t)),
+                settled: eq.is_some_and(|e| e.settled),
+                spread: eq.and_then(|e| finite(e.spread)),
+                window: self.monitor.params.window,
+                tolerance: self.monitor.params.tolerance,
+                reads: self.monitor.params.reads,
+                definition: "window mean of the mean gauge pressure once, over the trailing \
+                    window, the gauges' time means agree within the tolerance ((max - min)/mean) \
+                    and the mean gauge pressure stays within the tolerance of its window mean"
+                    .into(),
+                gas_volume_average_p: last.and_then(|g| finite(g.0)),
+                kinetic_fraction: last.and_then(|g| finite(g.1)),
+                energy_bracket,
+            },
+        }
+    }
+}
+
+/// Volume-averaged gas pressure and its relative spread over the gas particles
+/// ([`volume_average`]); `gas[m]` says whether material `m` is a gas.
+pub fn gas_pressure<const D: usize>(sim: &Simulation<D>, gas: &[bool]) -> (f64, f64) {
+    let p = &sim.particles;
+    volume_average(
+        (0..p.n_real)
+            .filter(|&i| gas[p.mat[i] as usize])
+            .map(|i| (p.m[i] / p.rho[i], p.p[i])),
+    )
+}
+
+/// Kinetic energy over total energy.
+pub fn kinetic_fraction<const D: usize>(sim: &Simulation<D>) -> f64 {
+    let (k, i) = sim.energies();
+    k / (k + i)
 }
 
 #[cfg(test)]

@@ -1,10 +1,14 @@
 //! Measure: what is read off a running or finished simulation.
 //!
-//! Owns the equilibrium (settling) test ([`equilibrium`]) and the comparison of a run with
-//! its reference: exact solutions and empirical laws ([`verify`]).
+//! Owns the pressure gauges: sampling, peaks and arrivals ([`gauges`]); the equilibrium
+//! (settling) test and its wiring to a run ([`equilibrium`]); the comparison of a run with
+//! its reference: exact solutions and empirical laws ([`verify`]); and the typed summary of
+//! a run, `summary.json` ([`summary`]).
 //!
 //! May use: physics, engine, [`crate::exact`] and [`crate::vector`]. Never setup, output,
 //! job or the command line.
 
 pub mod equilibrium;
+pub mod gauges;
+pub mod summary;
 pub mod verify;

@@ -5,8 +5,10 @@ use crate::engine::particles::Particles;
 use crate::exact::riemann::{Primitive, RiemannProblem};
 use crate::exact::sedov::Sedov;
 use crate::exact::taylor::{EndCondition, TaylorWave};
+use crate::measure::summary::{
+    nan_null, ColeCheck, ColePeak, RiemannCheck, SedovCheck, TaylorCheck, Verification,
+};
 use serde::{Deserialize, Serialize};
-use serde_json::json;
 
 /// A gas state of a Riemann problem (SI or consistent dimensionless units).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
@@ -138,22 +140,29 @@ impl Reference {
 }
 
 /// Measures of a detonating slab against the Taylor wave at time `t` (REFERENCE.md 2).
-#[derive(Debug, Clone, Copy, Serialize)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 pub struct SlabMetrics {
     /// Largest SPH pressure (the front peak), Pa.
+    #[serde(deserialize_with = "nan_null")]
     pub peak_p: f64,
     /// Position of that peak, m (the front).
+    #[serde(deserialize_with = "nan_null")]
     pub front_x: f64,
     /// Exact front position D t, m.
+    #[serde(deserialize_with = "nan_null")]
     pub front_exact: f64,
     /// Mean SPH pressure over 0 < x < 0.4 D t (the wall plateau), Pa.
+    #[serde(deserialize_with = "nan_null")]
     pub plateau_p: f64,
     /// Exact plateau pressure (wall) or p(0) (free end), Pa.
+    #[serde(deserialize_with = "nan_null")]
     pub plateau_exact: f64,
     /// CJ pressure of the reference, Pa.
+    #[serde(deserialize_with = "nan_null")]
     pub p_cj: f64,
     /// Relative L1 error of the pressure over 0.2 D t < x < 0.9 D t:
     /// `sum |p_i - p(x_i)| V_i / sum |p(x_i)| V_i`.
+    #[serde(deserialize_with = "nan_null")]
     pub l1_rel: f64,
 }
 
@@ -277,32 +286,48 @@ pub fn cole_peak(charge_mass_kg: f64, r_m: f64) -> f64 {
 /// A gauge's measured peak, for comparisons: (name, distance from the origin in m, peak Pa).
 pub type GaugePeak = (String, f64, f64);
 
-/// Compares the final state (and the gauge peaks) with the reference; a JSON object for
-/// the summary.
+/// Compares the final state (and the gauge peaks) with the reference: the summary's
+/// `verification` block.
 pub fn compare<const D: usize>(
     r: &Reference,
     p: &Particles<D>,
     t: f64,
     gauges: &[GaugePeak],
-) -> serde_json::Value {
+) -> Verification {
+    let error = |e: String| Verification::Error { error: e };
     match r {
         Reference::Cole {
             charge_mass,
             charge_radius,
         } => {
-            let rows: Vec<serde_json::Value> = gauges
+            let peaks = gauges
                 .iter()
                 .map(|(name, dist, peak)| {
                     let cole = cole_peak(*charge_mass, *dist);
-                    json!({"gauge": name, "r_over_a": dist / charge_radius, "r": dist, "peak_sph": peak, "peak_cole": cole, "ratio": peak / cole})
+                    ColePeak {
+                        gauge: name.clone(),
+                        r_over_a: dist / charge_radius,
+                        r: *dist,
+                        peak_sph: *peak,
+                        peak_cole: cole,
+                        ratio: peak / cole,
+                    }
                 })
                 .collect();
-            json!({"reference": "Cole (1948) empirical peak pressure", "charge_mass": charge_mass, "peaks": rows})
+            Verification::Cole(ColeCheck {
+                reference: "Cole (1948) empirical peak pressure".into(),
+                charge_mass: *charge_mass,
+                peaks,
+            })
         }
         Reference::Taylor { .. } => {
             let tw = r.taylor_wave().unwrap();
             let m = slab_metrics(p, &tw, t);
-            json!({"reference": "CJ detonation + Taylor wave", "gamma": tw.gamma, "metrics": m})
+            Verification::Taylor(TaylorCheck {
+                reference: "CJ detonation + Taylor wave".into(),
+                gamma: tw.gamma,
+                metrics: m,
+            })
         }
         Reference::Riemann {
             gamma,
@@ -312,7 +337,7 @@ pub fn compare<const D: usize>(
             range,
         } => {
             if D != 1 {
-                return json!({"error": "a Riemann reference needs a 1D case"});
+                return error("a Riemann reference needs a 1D case".into());
             }
             // D == 1 here; re-pack the 1D arrays without unsafe casts.
             let q = Particles::<1> {
@@ -330,10 +355,14 @@ pub fn compare<const D: usize>(
                 gamma: *gamma,
             };
             match riemann_l1(&q, &prob, *x0, t, *range) {
-                Ok((er, eu, ep)) => {
-                    json!({"reference": "exact Riemann solution", "l1_rho": er, "l1_u": eu, "l1_p": ep, "range": range})
-                }
-                Err(e) => json!({"error": e}),
+                Ok((er, eu, ep)) => Verification::Riemann(RiemannCheck {
+                    reference: "exact Riemann solution".into(),
+                    l1_rho: er,
+                    l1_u: eu,
+                    l1_p: ep,
+                    range: *range,
+                }),
+                Err(e) => error(e),
             }
         }
         Reference::Sedov {
@@ -343,7 +372,7 @@ pub fn compare<const D: usize>(
         } => {
             let sed = match Sedov::new(*gamma, D) {
                 Ok(s) => s,
-                Err(e) => return json!({"error": e}),
+                Err(e) => return error(e),
             };
             let r_exact = sed.shock_radius(*energy, *rho0, t);
             let hmed = {
@@ -353,17 +382,17 @@ pub fn compare<const D: usize>(
             };
             let dr = 0.5 * hmed;
             match blast_front(p, *rho0, dr) {
-                Some((rs, rpk, rho_pk)) => json!({
-                    "reference": "Sedov-Taylor similarity solution",
-                    "xi0": sed.xi0(),
-                    "r_shock_exact": r_exact,
-                    "r_shock_sph": rs,
-                    "r_shock_rel_error": (rs - r_exact) / r_exact,
-                    "r_peak_sph": rpk,
-                    "rho_peak_sph": rho_pk,
-                    "rho_peak_exact": rho0 * (gamma + 1.0) / (gamma - 1.0),
+                Some((rs, rpk, rho_pk)) => Verification::Sedov(SedovCheck {
+                    reference: "Sedov-Taylor similarity solution".into(),
+                    xi0: sed.xi0(),
+                    r_shock_exact: r_exact,
+                    r_shock_sph: rs,
+                    r_shock_rel_error: (rs - r_exact) / r_exact,
+                    r_peak_sph: rpk,
+                    rho_peak_sph: rho_pk,
+                    rho_peak_exact: rho0 * (gamma + 1.0) / (gamma - 1.0),
                 }),
-                None => json!({"error": "no blast front found"}),
+                None => error("no blast front found".into()),
             }
         }
     }

@@ -1,5 +1,7 @@
 //! Outputs, each written atomically (to a temporary name in the same folder, then renamed):
-//! `final.csv`, `gauges.csv`, `summary.json`, ParaView `.vtu` snapshots and a `.pvd` series.
+//! `final.csv` (and the particle snapshots `particles_NNNN.csv`), `gauges.csv`,
+//! `summary.json`, ParaView `.vtu` snapshots and a `.pvd` series. The run's other tables
+//! are in [`crate::output::csv`].
 
 use crate::engine::particles::Particles;
 use crate::vector::to3;
@@ -187,10 +189,13 @@ pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> io::Result<()> {
     })
 }
 
-/// Writes a JSON value atomically, pretty-printed.
-pub fn write_json(path: &Path, v: &serde_json::Value) -> io::Result<()> {
+/// Writes a value as JSON atomically, pretty-printed. It goes through a
+/// [`serde_json::Value`], so that object keys come out sorted whatever the field order of
+/// the struct (the layout `summary.json` always had); non-finite numbers become `null`.
+pub fn write_json<T: serde::Serialize>(path: &Path, v: &T) -> io::Result<()> {
+    let v = serde_json::to_value(v).map_err(io::Error::other)?;
     write_atomic(path, |w| {
-        serde_json::to_writer_pretty(&mut *w, v).map_err(io::Error::other)?;
+        serde_json::to_writer_pretty(&mut *w, &v).map_err(io::Error::other)?;
         writeln!(w)
     })
 }

@@ -1,12 +1,14 @@
 //! Output: files written by a run and the figures drawn from them.
 //!
-//! Owns atomic file writing, CSV and ParaView (`.vtu` / `.pvd`) files ([`files`]), the
-//! plotting layer with its embedded font ([`plot`]) and the figures of a run folder
-//! ([`figures`]).
+//! Owns atomic file writing, the particle and gauge CSV files, JSON and ParaView (`.vtu` /
+//! `.pvd`) files ([`files`]), the run's other tables: history, 1D profiles, snapshot index,
+//! equilibrium, Cole peaks ([`csv`]), the plotting layer with its embedded font ([`plot`])
+//! and the figures of a run folder ([`figures`]).
 //!
 //! May use: engine particle state (to write it) and [`crate::vector`]. Never setup, job or
 //! the command line; it prints nothing.
 
+pub mod csv;
 pub mod figures;
 pub mod files;
 pub mod plot;

@@ -1,0 +1,170 @@
+//! The command line: the clap definitions and one module per subcommand or group
+//! ([`run`]: `run`; [`cases`]: `cases`, `show`, `check`; [`plot`]; [`sweep`]; [`paper`];
+//! [`bench`]), with the terminal reporter of the jobs ([`progress`]). The only code that
+//! touches the terminal.
+
+mod bench;
+mod cases;
+mod paper;
+mod plot;
+mod progress;
+mod run;
+mod sweep;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "blastsph",
+    version,
+    about = "SPH for explosions and water mitigation (Liu, Liu & Lam 2002)"
+)]
+struct Cli {
+    /// Number of worker threads (default: all cores).
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run a built-in case by name or a case file.
+    Run {
+        /// Built-in case name (see `blastsph cases`) or path to a TOML case file.
+        case: String,
+        /// Override a case value, e.g. `--set particles.n=1600` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Output folder (default runs/CASE).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No progress output.
+        #[arg(long)]
+        quiet: bool,
+        /// Do not write ParaView snapshots.
+        #[arg(long)]
+        no_snapshots: bool,
+        /// Do not draw the PNG figures.
+        #[arg(long)]
+        no_plots: bool,
+    },
+    /// Draw the PNG figures of a finished run from its output folder.
+    Plot { dir: PathBuf },
+    /// List the built-in cases.
+    Cases,
+    /// Print a built-in case file (to copy and edit).
+    Show { case: String },
+    /// Check a case file without running it.
+    Check {
+        case: String,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
+    /// Run a case over a list or range of values of one key (in parallel) and tabulate
+    /// every measured quantity, normalised to a reference run.
+    ///
+    /// Example: `blastsph sweep chamber-contact --param chamber.water=0.4,0.8,1.0,1.4,1.8
+    /// --reference chamber.water=0`
+    Sweep {
+        /// Built-in case name or case file.
+        case: String,
+        /// `KEY=v1,v2,...` or `KEY=start:stop:step` (inclusive).
+        #[arg(long)]
+        param: String,
+        /// Overrides of the reference run every value is normalised to (e.g.
+        /// `chamber.water=0`); repeatable. Without it nothing is normalised.
+        #[arg(long = "reference", value_name = "KEY=VALUE")]
+        reference: Vec<String>,
+        /// Overrides applied to every run, e.g. `--set chamber.cells=50` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Runs at a time (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Output folder (default runs/sweep-CASE).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Reproduce the paper's studies (sections 5 and 7) and write a report folder with
+    /// report.md and the figures.
+    Paper {
+        /// Output folder (default runs/paper).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Overrides of every chamber run, e.g. `--set chamber.cells=50` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Quick look: 50 x 50 chamber particles instead of the paper's 100 x 100.
+        #[arg(long)]
+        quick: bool,
+        /// Only the chamber studies (section 7).
+        #[arg(long)]
+        chamber_only: bool,
+        /// Runs at a time (default: one per core).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
+    /// Measure throughput on 2D lattices (particle-steps/s, pair interactions/s).
+    Bench {
+        /// Particle counts to measure.
+        #[arg(long, value_delimiter = ',', default_values_t = vec![10_000usize, 100_000])]
+        n: Vec<usize>,
+        /// Steps per measurement.
+        #[arg(long, default_value_t = 20)]
+        steps: usize,
+    },
+}
+
+/// Parses the command line, sets the worker threads and runs the subcommand. Exit codes:
+/// 2 when the threads cannot be set, 1 on any other error (printed as `error: ...`).
+pub fn main() {
+    let cli = Cli::parse();
+    if let Some(t) = cli.threads {
+        if let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build_global()
+        {
+            eprintln!("error: cannot set {t} threads: {e}");
+            std::process::exit(2);
+        }
+    }
+    if let Err(e) = dispatch(cli.cmd) {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
+    match cmd {
+        Cmd::Cases => cases::list(),
+        Cmd::Show { case } => cases::show(&case),
+        Cmd::Check { case, set } => cases::check(&case, &set),
+        Cmd::Plot { dir } => plot::plot(&dir),
+        Cmd::Run {
+            case,
+            set,
+            out,
+            quiet,
+            no_snapshots,
+            no_plots,
+        } => run::run(&case, &set, out, quiet, !no_snapshots, !no_plots),
+        Cmd::Bench { n, steps } => bench::bench(&n, steps),
+        Cmd::Paper {
+            out,
+            set,
+            quick,
+            chamber_only,
+            jobs,
+        } => paper::paper(out, set, quick, chamber_only, jobs),
+        Cmd::Sweep {
+            case,
+            param,
+            reference,
+            set,
+            jobs,
+            out,
+        } => sweep::sweep(&case, &param, &reference, &set, jobs, out),
+    }
+}

@@ -1,0 +1,77 @@
+//! `blastsph run`: one case, with progress on stderr and the summary on stdout.
+
+use super::progress::Terminal;
+use anyhow::Context;
+use blastsph::job::run::{self, RunOptions, RunReport};
+use blastsph::measure::summary::Summary;
+use blastsph::setup::case::CaseSource;
+use std::path::{Path, PathBuf};
+
+/// Runs `case` with overrides `set` and prints its summary.
+pub fn run(
+    case: &str,
+    set: &[String],
+    out: Option<PathBuf>,
+    quiet: bool,
+    snapshots: bool,
+    plots: bool,
+) -> anyhow::Result<()> {
+    let src = CaseSource::resolve(case)?;
+    let c = src.parse(set)?;
+    let opts = RunOptions {
+        out: out.unwrap_or_else(|| run::default_out(&c.name)),
+        quiet,
+        snapshots,
+        plots,
+    };
+    let term = Terminal::new();
+    let summary = match c.dimension {
+        1 => finish(run::run_with(src.build::<1>(&c)?, &opts, &term)?)?,
+        2 => finish(run::run_with(src.build::<2>(&c)?, &opts, &term)?)?,
+        _ => finish(run::run_with(src.build::<3>(&c)?, &opts, &term)?)?,
+    };
+    print_summary(&summary, &opts.out);
+    Ok(())
+}
+
+/// The summary of a completed run; a failed run's summary is printed and its error
+/// returned.
+fn finish<const D: usize>(r: RunReport<D>) -> anyhow::Result<Summary> {
+    if let Some(e) = r.error {
+        print_summary(&r.summary, Path::new(&r.summary.output_folder));
+        return Err(e).context("the simulation stopped; what it had is in the output folder (failed_state.csv, gauges.csv, summary.json)");
+    }
+    Ok(r.summary)
+}
+
+fn print_summary(s: &Summary, out: &Path) {
+    println!(
+        "{}: {} particles, {} steps to t = {:.4e} s in {:.2} s ({:.3e} particle-steps/s, {} threads)",
+        s.case, s.particles, s.steps, s.t_end, s.wall_s, s.particle_steps_per_s, s.threads,
+    );
+    println!(
+        "  energy drift {:+.3e}, mass drift {:+.3e}",
+        s.energy_drift, s.mass_drift
+    );
+    // the verification block as it is in summary.json, one key a line
+    if let Some(serde_json::Value::Object(v)) = s
+        .verification
+        .as_ref()
+        .and_then(|v| serde_json::to_value(v).ok())
+    {
+        for (k, val) in v {
+            println!("  {k}: {val}");
+        }
+    }
+    for g in &s.gauges {
+        println!(
+            "  gauge {:<10} peak {:.4e} Pa, arrival {}",
+            g.name,
+            g.peak_p.unwrap_or(f64::NAN),
+            g.arrival_t
+                .map(|t| format!("{t:.4e} s"))
+                .unwrap_or_else(|| "-".into())
+        );
+    }
+    println!("  outputs in {}", out.display());
+}

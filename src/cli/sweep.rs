@@ -1,0 +1,82 @@
+//! `blastsph sweep`: one case over a list of values, tabulated against a reference run.
+
+use super::progress::Terminal;
+use blastsph::job::observer::RunObserver;
+use blastsph::job::sweep::{self, Point};
+use blastsph::setup::case::CaseSource;
+use std::path::PathBuf;
+
+/// The points of a sweep: the reference first (when given), then one per value.
+fn points(key: &str, values: &[String], reference: &[String], set: &[String]) -> Vec<Point> {
+    let mut points = Vec::new();
+    if !reference.is_empty() {
+        let mut o = set.to_vec();
+        o.extend(reference.iter().cloned());
+        points.push(Point {
+            label: format!("reference {}", reference.join(" ")),
+            overrides: o,
+        });
+    }
+    for v in values {
+        let mut o = set.to_vec();
+        o.push(format!("{key}={v}"));
+        points.push(Point {
+            label: format!("{key}={v}"),
+            overrides: o,
+        });
+    }
+    points
+}
+
+/// Runs the sweep, writes its tables and prints them.
+pub fn sweep(
+    case: &str,
+    param: &str,
+    reference: &[String],
+    set: &[String],
+    jobs: Option<usize>,
+    out: Option<PathBuf>,
+) -> anyhow::Result<()> {
+    let src = CaseSource::resolve(case)?;
+    let c = src.parse(set)?;
+    let (key, values) = sweep::parse_values(param).map_err(anyhow::Error::msg)?;
+    let points = points(&key, &values, reference, set);
+    let cores = rayon::current_num_threads();
+    let jobs = jobs.unwrap_or(cores).clamp(1, points.len());
+    let threads = (cores / jobs).max(1);
+    let out = out.unwrap_or_else(|| sweep::default_out(&c.name));
+    let term = Terminal::new();
+    term.message(&format!(
+        "sweep of {}: {} runs, {jobs} at a time with {threads} thread(s) each, into {}",
+        c.name,
+        points.len(),
+        out.display()
+    ));
+    let sums = sweep::run_all(&src, &points, &out, jobs, threads, &term)?;
+    let (refs, rest) = if reference.is_empty() {
+        (None, &sums[..])
+    } else {
+        (Some(&sums[0]), &sums[1..])
+    };
+    let pts = &points[points.len() - rest.len()..];
+    let mut table = sweep::table(pts, rest, refs);
+    if let Some(r) = refs {
+        // the reference itself as the first row (ratios 1)
+        let t0 = sweep::table(&points[..1], &sums[..1], Some(r));
+        table.rows.insert(0, t0.rows[0].clone());
+    }
+    let md = table.write(&out, "sweep")?;
+    println!("{md}");
+    if let Some(r) = refs {
+        println!("relative to the reference ({}):", reference.join(" "));
+        for line in sweep::ratio_summary(pts, rest, r) {
+            println!("  {line}");
+        }
+    }
+    println!(
+        "tables: {} and {}",
+        out.join("sweep.csv").display(),
+        out.join("sweep.md").display()
+    );
+    Ok(())
+}

@@ -1,0 +1,345 @@
+//! The typed summary of a run (`summary.json`): written by the run with this struct and read
+//! back by the same struct (sweeps, the paper report, tests).
+//!
+//! Non-finite numbers are written as `null` (as serde_json does for every `f64`) and read
+//! back as NaN ([`nan_null`]); a quantity that may be missing is an `Option`.
+
+use crate::engine::integrate::Counters;
+use crate::measure::equilibrium::Reads;
+use crate::measure::verify::SlabMetrics;
+use serde::{Deserialize, Deserializer, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Reads a number written as `null` (NaN or infinite when written) back as NaN.
+pub fn nan_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// `Some(x)` for a finite `x`: what a number written as `null` when non-finite reads back as.
+pub fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+/// Whether the run reached its end time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    #[default]
+    Completed,
+    /// Went unphysical or reached `time.max_steps` (the reason is in [`Summary::error`]).
+    Failed,
+}
+
+impl Status {
+    /// `completed` or `failed`, as in the file.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Completed => "completed",
+            Status::Failed => "failed",
+        }
+    }
+}
+
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// `summary.json`: what a finished (or failed) run measured. (`Default`: an empty summary,
+/// for tests.)
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct Summary {
+    pub case: String,
+    pub status: Status,
+    /// Why the run stopped early (`null` when it completed).
+    pub error: Option<String>,
+    pub dimension: usize,
+    /// Real particles at the end.
+    pub particles: usize,
+    /// Fixed (wall) particles.
+    pub fixed_particles: usize,
+    pub steps: u64,
+    /// Time reached, s.
+    pub t_end: f64,
+    /// Wall-clock time of the run, s.
+    pub wall_s: f64,
+    /// Worker threads of the run.
+    pub threads: usize,
+    pub particle_steps_per_s: f64,
+    pub pair_interactions_per_s: f64,
+    /// `(M_end - M_0) / M_0`.
+    #[serde(deserialize_with = "nan_null")]
+    pub mass_drift: f64,
+    /// Total energy at the start and the end, J/m^(3-d).
+    #[serde(deserialize_with = "nan_null")]
+    pub energy_initial: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub energy_final: f64,
+    /// `(E_end - E_0) / |E_0|`.
+    #[serde(deserialize_with = "nan_null")]
+    pub energy_drift: f64,
+    /// Mass of every material present, by name.
+    pub mass_by_material: BTreeMap<String, f64>,
+    pub counters: Counters,
+    pub gauges: Vec<GaugeSummary>,
+    /// Real particles outside the domain box at the end.
+    pub escaped_particles: usize,
+    /// Work of the wall repulsion forces, J/m^(3-d).
+    #[serde(deserialize_with = "nan_null")]
+    pub wall_repulsion_work: f64,
+    pub output_folder: String,
+    /// Closed chambers and cases with an `[equilibrium]` table: the settling test.
+    #[serde(flatten)]
+    pub settling: Option<SettlingSummary>,
+    /// Cases with a `[reference]`: the comparison with it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verification: Option<Verification>,
+}
+
+impl Summary {
+    /// Reads a run folder's `summary.json`.
+    pub fn read(path: &Path) -> anyhow::Result<Summary> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
+        serde_json::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+    }
+
+    /// The equilibrium gas pressure, Pa (`None` without a settling test or a result).
+    pub fn equilibrium_p(&self) -> Option<f64> {
+        self.settling.as_ref().and_then(|s| s.equilibrium_p)
+    }
+
+    /// The settling test's block.
+    pub fn equilibrium(&self) -> Option<&EquilibriumSummary> {
+        self.settling.as_ref().map(|s| &s.equilibrium)
+    }
+
+    /// The measured quantities of the sweep tables, `(name, value)` in table order: the
+    /// equilibrium pressure, then each gauge's peak and arrival.
+    pub fn measures(&self) -> Vec<(String, Option<f64>)> {
+        let mut m = vec![("equilibrium_p".to_string(), self.equilibrium_p())];
+        for g in &self.gauges {
+            m.push((format!("peak {}", g.name), g.peak_p));
+            m.push((format!("arrival {}", g.name), g.arrival_t));
+        }
+        m
+    }
+
+    /// Gauge `k`'s peak pressure, Pa (NaN when missing).
+    pub fn gauge_peak(&self, k: usize) -> f64 {
+        self.gauges
+            .get(k)
+            .and_then(|g| g.peak_p)
+            .unwrap_or(f64::NAN)
+    }
+
+    /// Gauge `k`'s arrival time, s (NaN when missing).
+    pub fn gauge_arrival(&self, k: usize) -> f64 {
+        self.gauges
+            .get(k)
+            .and_then(|g| g.arrival_t)
+            .unwrap_or(f64::NAN)
+    }
+}
+
+/// One gauge: its peak and the shock's arrival ([`crate::measure::gauges`]).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct GaugeSummary {
+    pub name: String,
+    pub position: Vec<f64>,
+    /// Peak pressure, Pa (chamber gauges: the incident shock's).
+    pub peak_p: Option<f64>,
+    /// Arrival time, s.
+    pub arrival_t: Option<f64>,
+    /// Chamber gauges: the whole record's largest pressure and the definition used.
+    #[serde(flatten)]
+    pub chamber: Option<ChamberGauge>,
+}
+
+/// What a chamber gauge adds to [`GaugeSummary`].
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ChamberGauge {
+    /// Largest pressure of the whole record, Pa.
+    #[serde(deserialize_with = "nan_null")]
+    pub max_p: f64,
+    pub definition: String,
+}
+
+/// The settling test's results: `equilibrium_p` and the `equilibrium` block.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct SettlingSummary {
+    /// The equilibrium pressure, Pa (the same as `equilibrium.p`).
+    pub equilibrium_p: Option<f64>,
+    pub equilibrium: EquilibriumSummary,
+}
+
+/// The `equilibrium` block ([`crate::measure::equilibrium`]).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct EquilibriumSummary {
+    /// Equilibrium pressure, Pa.
+    pub p: Option<f64>,
+    /// When the chamber settled (or the end time), s.
+    pub t: Option<f64>,
+    pub settled: bool,
+    /// Relative spread of the gauges' window means.
+    pub spread: Option<f64>,
+    pub window: f64,
+    pub tolerance: f64,
+    pub reads: Reads,
+    pub definition: String,
+    /// Volume-averaged gas pressure at the end, Pa.
+    pub gas_volume_average_p: Option<f64>,
+    /// Kinetic over total energy at the end.
+    pub kinetic_fraction: Option<f64>,
+    /// Chambers holding gas only: the energy bracket 0.3 E/A <= p_eq <= 0.4 E/A.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub energy_bracket: Option<EnergyBracket>,
+}
+
+/// The energy bracket of a gas-only chamber, Pa.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub struct EnergyBracket {
+    #[serde(deserialize_with = "nan_null")]
+    pub low: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub high: f64,
+    /// The equilibrium pressure lies within it.
+    pub within: bool,
+    /// The volume-averaged gas pressure lies within it.
+    pub gas_volume_average_within: bool,
+}
+
+/// The comparison with the case's reference, one form per reference kind.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Verification {
+    Cole(ColeCheck),
+    Taylor(TaylorCheck),
+    Riemann(RiemannCheck),
+    Sedov(SedovCheck),
+    /// The comparison could not be made.
+    Error {
+        error: String,
+    },
+}
+
+/// Gauge peaks against Cole's law.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ColeCheck {
+    pub reference: String,
+    pub charge_mass: f64,
+    pub peaks: Vec<ColePeak>,
+}
+
+/// One gauge against Cole's law.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ColePeak {
+    pub gauge: String,
+    #[serde(deserialize_with = "nan_null")]
+    pub r_over_a: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub r: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub peak_sph: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub peak_cole: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub ratio: f64,
+}
+
+/// A detonating slab against the Taylor wave.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TaylorCheck {
+    pub reference: String,
+    pub gamma: f64,
+    pub metrics: SlabMetrics,
+}
+
+/// L1 errors against the exact Riemann solution.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RiemannCheck {
+    pub reference: String,
+    #[serde(deserialize_with = "nan_null")]
+    pub l1_rho: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub l1_u: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub l1_p: f64,
+    pub range: [f64; 2],
+}
+
+/// A blast front against the Sedov-Taylor solution.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SedovCheck {
+    pub reference: String,
+    pub xi0: f64,
+    pub r_shock_exact: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub r_shock_sph: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub r_shock_rel_error: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub r_peak_sph: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub rho_peak_sph: f64,
+    pub rho_peak_exact: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gauge(chamber: bool) -> GaugeSummary {
+        GaugeSummary {
+            name: "A".into(),
+            position: vec![0.0, 0.1],
+            peak_p: Some(2e6),
+            arrival_t: None,
+            chamber: chamber.then(|| ChamberGauge {
+                max_p: f64::NAN,
+                definition: "d".into(),
+            }),
+        }
+    }
+
+    /// Gauges and verification blocks come back as they were written; NaN as null.
+    #[test]
+    fn parts_read_back_what_was_written() {
+        for chamber in [false, true] {
+            let v = serde_json::to_value(gauge(chamber)).unwrap();
+            assert_eq!(v.get("max_p").is_some(), chamber);
+            if chamber {
+                assert!(v["max_p"].is_null());
+            }
+            let g: GaugeSummary = serde_json::from_value(v).unwrap();
+            assert_eq!(g.chamber.is_some(), chamber);
+            assert_eq!(g.peak_p, Some(2e6));
+        }
+        let checks = [
+            Verification::Riemann(RiemannCheck {
+                reference: "r".into(),
+                l1_rho: 0.1,
+                l1_u: f64::NAN,
+                l1_p: 0.3,
+                range: [0.0, 1.0],
+            }),
+            Verification::Error { error: "e".into() },
+            Verification::Cole(ColeCheck {
+                reference: "c".into(),
+                charge_mass: 1.0,
+                peaks: vec![],
+            }),
+        ];
+        for c in checks {
+            let v = serde_json::to_value(&c).unwrap();
+            let back: Verification = serde_json::from_value(v.clone()).unwrap();
+            assert_eq!(
+                std::mem::discriminant(&back),
+                std::mem::discriminant(&c),
+                "{v}"
+            );
+        }
+    }
+}
