@@ -66,7 +66,7 @@ fn water_mitigates_the_blast_in_the_chamber() {
             s.status,
             s.energy_drift,
             s.equilibrium_p(),
-            s.equilibrium().map(|e| e.settled),
+            s.equilibrium().is_some_and(|e| e.settled),
             s.equilibrium().and_then(|e| e.t),
             s.equilibrium().and_then(|e| e.spread),
             s.equilibrium().and_then(|e| e.gas_volume_average_p),

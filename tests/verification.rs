@@ -90,14 +90,6 @@ fn liu_book_shock_tube_matches_exact_solution() {
     assert!(drift.abs() < 0.005, "energy drift {drift}");
 }
 
-/// The Sedov block of a summary's verification (the test fails without one).
-fn sedov_check(v: &Option<Verification>) -> &SedovCheck {
-    match v {
-        Some(Verification::Sedov(c)) => c,
-        other => panic!("no Sedov comparison: {other:?}"),
-    }
-}
-
 /// Same state after some steps with 1 and 2 threads (gather form, deterministic order).
 #[test]
 fn results_do_not_depend_on_thread_count() {
