@@ -57,7 +57,6 @@ fn arrival(s: &Summary, k: usize) -> f64 {
 #[test]
 fn water_mitigates_the_blast_in_the_chamber() {
     let (air, water) = runs();
-    let a = 0.025;
     // the measurements first, so that a failing run still shows them
     for (s, w) in std::iter::once((&air, 0.0)).chain(water.iter().zip(WATER)) {
         println!(
@@ -76,30 +75,7 @@ fn water_mitigates_the_blast_in_the_chamber() {
         );
     }
     for (s, w) in std::iter::once((&air, 0.0)).chain(water.iter().zip(WATER)) {
-        let label = format!("water {w}");
-        assert_eq!(s.status, Status::Completed, "{label}: {:?}", s.error);
-        // energy conserved within 2 % (the bound required of every chamber run), no
-        // particle outside the chamber
-        let drift = s.energy_drift;
-        assert!(drift.abs() < 0.02, "{label}: energy drift {drift}");
-        assert_eq!(s.escaped_particles, 0, "{label}");
-        // the masses follow from the layer geometry (interfaces on cell edges)
-        let m = &s.mass_by_material;
-        let tnt = 1630.0 * a * a;
-        assert!((m["tnt"] - tnt).abs() < 1e-9 * tnt, "{label}");
-        if w > 0.0 {
-            let edge = a * (1.0 + w);
-            let mw = 1000.0 * (edge * edge - a * a);
-            assert!(
-                (m["water"] - mw).abs() < 1e-9 * mw,
-                "{label}: water mass {} vs {mw}",
-                m["water"]
-            );
-        }
-        assert!(
-            s.equilibrium_p().is_some_and(|p| p > 1.0e5),
-            "{label}: no equilibrium pressure"
-        );
+        bookkeeping(s, w);
     }
     let p_air = air.equilibrium_p().unwrap();
     for (s, w) in water.iter().zip(WATER) {
@@ -143,6 +119,37 @@ fn water_mitigates_the_blast_in_the_chamber() {
             prev = t;
         }
     }
+}
+
+/// What every chamber run must get right (`w`: the shield thickness, 0 without water):
+/// completed, energy conserved, no particle outside, the material masses exact, an
+/// equilibrium pressure.
+fn bookkeeping(s: &Summary, w: f64) {
+    let a = 0.025;
+    let label = format!("water {w}");
+    assert_eq!(s.status, Status::Completed, "{label}: {:?}", s.error);
+    // energy conserved within 2 % (the bound required of every chamber run), no
+    // particle outside the chamber
+    let drift = s.energy_drift;
+    assert!(drift.abs() < 0.02, "{label}: energy drift {drift}");
+    assert_eq!(s.escaped_particles, 0, "{label}");
+    // the masses follow from the layer geometry (interfaces on cell edges)
+    let m = &s.mass_by_material;
+    let tnt = 1630.0 * a * a;
+    assert!((m["tnt"] - tnt).abs() < 1e-9 * tnt, "{label}");
+    if w > 0.0 {
+        let edge = a * (1.0 + w);
+        let mw = 1000.0 * (edge * edge - a * a);
+        assert!(
+            (m["water"] - mw).abs() < 1e-9 * mw,
+            "{label}: water mass {} vs {mw}",
+            m["water"]
+        );
+    }
+    assert!(
+        s.equilibrium_p().is_some_and(|p| p > 1.0e5),
+        "{label}: no equilibrium pressure"
+    );
 }
 
 /// The heavy-particle options (`crate::engine::refine` with the volume floor on h, the larger-h

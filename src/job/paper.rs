@@ -60,6 +60,43 @@ fn job(key: &'static str, case: &'static str, label: &str, set: Vec<String>) -> 
 pub fn reproduce(opts: &PaperOptions, obs: &dyn RunObserver) -> anyhow::Result<PathBuf> {
     let started = Instant::now();
     std::fs::create_dir_all(&opts.out)?;
+    let jobs = job_list(opts);
+    let summaries = run_jobs(&jobs, opts, obs)?;
+    let get = |key: &str| -> Vec<(&Job, &Summary)> {
+        jobs.iter()
+            .zip(&summaries)
+            .filter(|(j, _)| j.key == key)
+            .filter_map(|(j, s)| s.as_ref().map(|s| (j, s)))
+            .collect()
+    };
+    let mut md = header(opts);
+    if !opts.chamber_only {
+        verification_section(&mut md, &get("slab-wall"), &get("slab-free"), &get("undex"));
+    }
+    let air = get("air");
+    let contact = get("contact");
+    let gap = get("gap");
+    chamber_section(&mut md, &opts.out, &air, &contact, &gap)?;
+    let wall = started.elapsed().as_secs_f64();
+    let _ = writeln!(
+        md,
+        "\n## Run time\n\n{} runs in {:.0} s ({:.1} min) of wall time, {} at a time with {} \
+         thread(s) each, on a machine with {} cores.\n",
+        jobs.len(),
+        wall,
+        wall / 60.0,
+        opts.jobs,
+        opts.threads,
+        std::thread::available_parallelism().map_or(0, |n| n.get())
+    );
+    let path = opts.out.join("report.md");
+    crate::output::files::write_atomic(&path, |w| w.write_all(md.as_bytes()))?;
+    Ok(path)
+}
+
+/// The runs of the reproduction: the verification cases (unless `chamber_only`), then the
+/// chamber without water, the contact shields of Table 4 and the air-gap cases.
+fn job_list(opts: &PaperOptions) -> Vec<Job> {
     let cs = |extra: &[String]| {
         let mut v = opts.chamber_set.clone();
         v.extend(extra.iter().cloned());
@@ -88,10 +125,19 @@ pub fn reproduce(opts: &PaperOptions, obs: &dyn RunObserver) -> anyhow::Result<P
             cs(&[format!("chamber.gap={g}"), format!("chamber.water={w}")]),
         ));
     }
+    jobs
+}
+
+/// Runs every job, `opts.jobs` at a time; the summaries in the order of `jobs`.
+fn run_jobs(
+    jobs: &[Job],
+    opts: &PaperOptions,
+    obs: &dyn RunObserver,
+) -> anyhow::Result<Vec<Option<Summary>>> {
     // one pool of runs for all cases, `jobs` at a time, the long chamber runs first so that
     // the short ones fill the gaps at the end
     let mut sources: Vec<(&str, CaseSource)> = Vec::new();
-    for j in &jobs {
+    for j in jobs {
         if !sources.iter().any(|(c, _)| *c == j.case) {
             sources.push((j.case, CaseSource::resolve(j.case)?));
         }
@@ -108,13 +154,11 @@ pub fn reproduce(opts: &PaperOptions, obs: &dyn RunObserver) -> anyhow::Result<P
     for (k, s) in order.into_iter().zip(res) {
         summaries[k] = Some(s);
     }
-    let get = |key: &str| -> Vec<(&Job, &Summary)> {
-        jobs.iter()
-            .zip(&summaries)
-            .filter(|(j, _)| j.key == key)
-            .filter_map(|(j, s)| s.as_ref().map(|s| (j, s)))
-            .collect()
-    };
+    Ok(summaries)
+}
+
+/// The report's title and the paragraph on how it was made.
+fn header(opts: &PaperOptions) -> String {
     let mut md = String::new();
     let _ = writeln!(
         md,
@@ -132,28 +176,7 @@ pub fn reproduce(opts: &PaperOptions, obs: &dyn RunObserver) -> anyhow::Result<P
             opts.chamber_set.join(" ")
         }
     );
-    if !opts.chamber_only {
-        verification_section(&mut md, &get("slab-wall"), &get("slab-free"), &get("undex"));
-    }
-    let air = get("air");
-    let contact = get("contact");
-    let gap = get("gap");
-    chamber_section(&mut md, &opts.out, &air, &contact, &gap)?;
-    let wall = started.elapsed().as_secs_f64();
-    let _ = writeln!(
-        md,
-        "\n## Run time\n\n{} runs in {:.0} s ({:.1} min) of wall time, {} at a time with {} \
-         thread(s) each, on a machine with {} cores.\n",
-        jobs.len(),
-        wall,
-        wall / 60.0,
-        opts.jobs,
-        opts.threads,
-        std::thread::available_parallelism().map_or(0, |n| n.get())
-    );
-    let path = opts.out.join("report.md");
-    crate::output::files::write_atomic(&path, |w| w.write_all(md.as_bytes()))?;
-    Ok(path)
+    md
 }
 
 fn rel(run_label: &str, file: &str) -> String {
@@ -277,6 +300,17 @@ fn chamber_section(
         return Ok(());
     };
     let p_air = f(a.equilibrium_p());
+    air_part(md, out, &aj.point.label, a, p_air);
+    let rows = contact_table(md, a, contact, p_air);
+    contact_ratios(md, a, contact);
+    contact_figures(md, out, a, contact, &rows)?;
+    gap_table(md, out, gap, p_air);
+    discussion(md, p_air, &rows, gap, a, contact);
+    Ok(())
+}
+
+/// The chamber, the definitions, and the run without water (Figs. 7, 8).
+fn air_part(md: &mut String, out: &Path, label: &str, a: &Summary, p_air: f64) {
     let e0 = a.energy_initial;
     let eq = a.equilibrium();
     let bracket = eq.and_then(|e| e.energy_bracket);
@@ -326,11 +360,20 @@ fn chamber_section(
     let _ = writeln!(
         md,
         "\n![gauge histories in air (Fig. 8)]({})\n\n![gas pressure]({})\n",
-        rel(&aj.point.label, "gauges.png"),
-        rel(&aj.point.label, "equilibrium.png")
+        rel(label, "gauges.png"),
+        rel(label, "equilibrium.png")
     );
-    snapshot_links(md, &aj.point.label, out, "Fig. 7: explosion in air");
-    // Table 4
+    snapshot_links(md, label, out, "Fig. 7: explosion in air");
+}
+
+/// Table 4: the equilibrium pressure behind each contact shield; returns (thickness,
+/// p_eq / p_eq without water) per shield.
+fn contact_table(
+    md: &mut String,
+    a: &Summary,
+    contact: &[(&Job, &Summary)],
+    p_air: f64,
+) -> Vec<(f64, f64)> {
     let _ = writeln!(
         md,
         "### Contact water shield (Table 4, Figs. 9-12)\n\n| water thickness | p_eq (bar) | settled at | normalised (%) | paper p_eq (bar) | paper (%) | energy drift | status |\n|---|---|---|---|---|---|---|---|"
@@ -358,17 +401,12 @@ fn chamber_section(
             s.status
         );
     }
-    // Figs 9 and 10: normalised peaks and arrivals against thickness
-    let mut peak_plot = Plot::new(
-        "Normalised peak pressure (Fig. 9)",
-        "water thickness / 0.025 m",
-        "peak / peak without water",
-    );
-    let mut arr_plot = Plot::new(
-        "Normalised arrival time (Fig. 10)",
-        "water thickness / 0.025 m",
-        "arrival / arrival without water",
-    );
+    rows
+}
+
+/// Each contact shield's peaks and arrivals over those without water.
+fn contact_ratios(md: &mut String, a: &Summary, contact: &[(&Job, &Summary)]) {
+    let names = gauge_names(a);
     let _ = writeln!(
         md,
         "\n| water thickness | {} |\n|---|{}",
@@ -391,6 +429,29 @@ fn chamber_section(
         }
         let _ = writeln!(md, "{row}");
     }
+}
+
+/// Figs. 9 and 10 (normalised peaks and arrivals against the thickness), Table 4 as a
+/// figure, and the snapshots of the thickness-1 shield.
+fn contact_figures(
+    md: &mut String,
+    out: &Path,
+    a: &Summary,
+    contact: &[(&Job, &Summary)],
+    rows: &[(f64, f64)],
+) -> anyhow::Result<()> {
+    let names = gauge_names(a);
+    // Figs 9 and 10: normalised peaks and arrivals against thickness
+    let mut peak_plot = Plot::new(
+        "Normalised peak pressure (Fig. 9)",
+        "water thickness / 0.025 m",
+        "peak / peak without water",
+    );
+    let mut arr_plot = Plot::new(
+        "Normalised arrival time (Fig. 10)",
+        "water thickness / 0.025 m",
+        "arrival / arrival without water",
+    );
     for (k, n) in names.iter().enumerate() {
         let pts = |what: fn(&Summary, usize) -> f64| -> Vec<(f64, f64)> {
             contact
@@ -433,7 +494,11 @@ fn chamber_section(
             "Figs. 11-12: contact shield, thickness 1",
         );
     }
-    // non-contact
+    Ok(())
+}
+
+/// The air-gap cases (section 7.3): equilibrium pressures and snapshots.
+fn gap_table(md: &mut String, out: &Path, gap: &[(&Job, &Summary)], p_air: f64) {
     let _ = writeln!(
         md,
         "### Air gap before the water (section 7.3, Figs. 13-16)\n\n| gap | water | p_eq (bar) | settled at | normalised (%) | paper (bar) | paper (%) | status |\n|---|---|---|---|---|---|---|---|"
@@ -452,8 +517,6 @@ fn chamber_section(
     for (j, _) in gap {
         snapshot_links(md, &j.point.label, out, &j.point.label);
     }
-    discussion(md, p_air, &rows, gap, a, contact);
-    Ok(())
 }
 
 /// When the run's chamber settled (`2.38 ms`), or `not settled (mean of the last window)`.
@@ -501,36 +564,7 @@ fn discussion(
     contact: &[(&Job, &Summary)],
 ) {
     let _ = writeln!(md, "### Where we differ from the paper, and why\n");
-    let eq = air.equilibrium();
-    let b = eq.and_then(|e| e.energy_bracket);
-    let (lo, hi) = (f(b.map(|b| b.low)), f(b.map(|b| b.high)));
-    let where_ = if p_air < lo {
-        "below"
-    } else if p_air > hi {
-        "above"
-    } else {
-        "within"
-    };
-    let _ = writeln!(
-        md,
-        "- No-water equilibrium pressure: {:.1} bar against the paper's 48.3 bar ({:+.0} %), \
-         {where_} the energy bracket {:.1}-{:.1} bar (with the kinetic energy gone, \
-         p A = 0.3 E_products + 0.4 E_air for L = 0.5 m). The paper's 48.3 bar is below it \
-         too; it fits L = 0.525-0.61 m. With the paper's layout a products particle is \
-         about 1330 times heavier than the air particles of the same cell size. The \
-         built-in scheme (gas number density, with the products particles split as they \
-         expand; README) lets the products fill their share of the chamber. With the earlier \
-         hybrid scheme (`--set scheme.density=hybrid`) a few heavy products particles stayed \
-         at hundreds of kg/m^3 and GPa pressures, and the gauges read below the bracket. \
-         The volume-averaged gas pressure is {:.1} bar; kinetic energy left: {:.1e} of the \
-         total.",
-        p_air / 1e5,
-        100.0 * (p_air / 48.3e5 - 1.0),
-        lo / 1e5,
-        hi / 1e5,
-        f(eq.and_then(|e| e.gas_volume_average_p)) / 1e5,
-        f(eq.and_then(|e| e.kinetic_fraction)),
-    );
+    air_discussion(md, p_air, air);
     if let Some(best) = rows
         .iter()
         .cloned()
@@ -585,4 +619,38 @@ fn discussion(
         );
     }
     let _ = writeln!(md);
+}
+
+/// The no-water run against the paper and the energy bracket.
+fn air_discussion(md: &mut String, p_air: f64, air: &Summary) {
+    let eq = air.equilibrium();
+    let b = eq.and_then(|e| e.energy_bracket);
+    let (lo, hi) = (f(b.map(|b| b.low)), f(b.map(|b| b.high)));
+    let where_ = if p_air < lo {
+        "below"
+    } else if p_air > hi {
+        "above"
+    } else {
+        "within"
+    };
+    let _ = writeln!(
+        md,
+        "- No-water equilibrium pressure: {:.1} bar against the paper's 48.3 bar ({:+.0} %), \
+         {where_} the energy bracket {:.1}-{:.1} bar (with the kinetic energy gone, \
+         p A = 0.3 E_products + 0.4 E_air for L = 0.5 m). The paper's 48.3 bar is below it \
+         too; it fits L = 0.525-0.61 m. With the paper's layout a products particle is \
+         about 1330 times heavier than the air particles of the same cell size. The \
+         built-in scheme (gas number density, with the products particles split as they \
+         expand; README) lets the products fill their share of the chamber. With the earlier \
+         hybrid scheme (`--set scheme.density=hybrid`) a few heavy products particles stayed \
+         at hundreds of kg/m^3 and GPa pressures, and the gauges read below the bracket. \
+         The volume-averaged gas pressure is {:.1} bar; kinetic energy left: {:.1e} of the \
+         total.",
+        p_air / 1e5,
+        100.0 * (p_air / 48.3e5 - 1.0),
+        lo / 1e5,
+        hi / 1e5,
+        f(eq.and_then(|e| e.gas_volume_average_p)) / 1e5,
+        f(eq.and_then(|e| e.kinetic_fraction)),
+    );
 }

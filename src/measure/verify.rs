@@ -294,32 +294,11 @@ pub fn compare<const D: usize>(
     t: f64,
     gauges: &[GaugePeak],
 ) -> Verification {
-    let error = |e: String| Verification::Error { error: e };
     match r {
         Reference::Cole {
             charge_mass,
             charge_radius,
-        } => {
-            let peaks = gauges
-                .iter()
-                .map(|(name, dist, peak)| {
-                    let cole = cole_peak(*charge_mass, *dist);
-                    ColePeak {
-                        gauge: name.clone(),
-                        r_over_a: dist / charge_radius,
-                        r: *dist,
-                        peak_sph: *peak,
-                        peak_cole: cole,
-                        ratio: peak / cole,
-                    }
-                })
-                .collect();
-            Verification::Cole(ColeCheck {
-                reference: "Cole (1948) empirical peak pressure".into(),
-                charge_mass: *charge_mass,
-                peaks,
-            })
-        }
+        } => cole_check(*charge_mass, *charge_radius, gauges),
         Reference::Taylor { .. } => {
             let tw = r.taylor_wave().unwrap();
             let m = slab_metrics(p, &tw, t);
@@ -336,64 +315,111 @@ pub fn compare<const D: usize>(
             right,
             range,
         } => {
-            if D != 1 {
-                return error("a Riemann reference needs a 1D case".into());
-            }
-            // D == 1 here; re-pack the 1D arrays without unsafe casts.
-            let q = Particles::<1> {
-                n_real: p.n_real,
-                x: p.x.iter().map(|x| [x[0]]).collect(),
-                v: p.v.iter().map(|v| [v[0]]).collect(),
-                m: p.m.clone(),
-                rho: p.rho.clone(),
-                p: p.p.clone(),
-                ..Default::default()
-            };
             let prob = RiemannProblem {
                 left: (*left).into(),
                 right: (*right).into(),
                 gamma: *gamma,
             };
-            match riemann_l1(&q, &prob, *x0, t, *range) {
-                Ok((er, eu, ep)) => Verification::Riemann(RiemannCheck {
-                    reference: "exact Riemann solution".into(),
-                    l1_rho: er,
-                    l1_u: eu,
-                    l1_p: ep,
-                    range: *range,
-                }),
-                Err(e) => error(e),
-            }
+            riemann_check(p, &prob, *x0, t, *range)
         }
         Reference::Sedov {
             gamma,
             energy,
             rho0,
-        } => {
-            let sed = match Sedov::new(*gamma, D) {
-                Ok(s) => s,
-                Err(e) => return error(e),
-            };
-            let r_exact = sed.shock_radius(*energy, *rho0, t);
-            let hmed = {
-                let mut h: Vec<f64> = p.h[..p.n_real].to_vec();
-                h.sort_by(|a, b| a.partial_cmp(b).unwrap());
-                h[h.len() / 2]
-            };
-            let dr = 0.5 * hmed;
-            match blast_front(p, *rho0, dr) {
-                Some((rs, rpk, rho_pk)) => Verification::Sedov(SedovCheck {
-                    reference: "Sedov-Taylor similarity solution".into(),
-                    xi0: sed.xi0(),
-                    r_shock_exact: r_exact,
-                    r_shock_sph: rs,
-                    r_shock_rel_error: (rs - r_exact) / r_exact,
-                    r_peak_sph: rpk,
-                    rho_peak_sph: rho_pk,
-                    rho_peak_exact: rho0 * (gamma + 1.0) / (gamma - 1.0),
-                }),
-                None => error("no blast front found".into()),
+        } => sedov_check(p, *gamma, *energy, *rho0, t),
+    }
+}
+
+fn error(e: String) -> Verification {
+    Verification::Error { error: e }
+}
+
+/// Gauge peaks against Cole's law.
+fn cole_check(charge_mass: f64, charge_radius: f64, gauges: &[GaugePeak]) -> Verification {
+    let peaks = gauges
+        .iter()
+        .map(|(name, dist, peak)| {
+            let cole = cole_peak(charge_mass, *dist);
+            ColePeak {
+                gauge: name.clone(),
+                r_over_a: dist / charge_radius,
+                r: *dist,
+                peak_sph: *peak,
+                peak_cole: cole,
+                ratio: peak / cole,
             }
-        }
+        })
+        .collect();
+    Verification::Cole(ColeCheck {
+        reference: "Cole (1948) empirical peak pressure".into(),
+        charge_mass,
+        peaks,
+    })
+}
+
+/// L1 errors against the exact Riemann solution (1D cases only).
+fn riemann_check<const D: usize>(
+    p: &Particles<D>,
+    prob: &RiemannProblem,
+    x0: f64,
+    t: f64,
+    range: [f64; 2],
+) -> Verification {
+    if D != 1 {
+        return error("a Riemann reference needs a 1D case".into());
+    }
+    // D == 1 here; re-pack the 1D arrays without unsafe casts.
+    let q = Particles::<1> {
+        n_real: p.n_real,
+        x: p.x.iter().map(|x| [x[0]]).collect(),
+        v: p.v.iter().map(|v| [v[0]]).collect(),
+        m: p.m.clone(),
+        rho: p.rho.clone(),
+        p: p.p.clone(),
+        ..Default::default()
+    };
+    match riemann_l1(&q, prob, x0, t, range) {
+        Ok((er, eu, ep)) => Verification::Riemann(RiemannCheck {
+            reference: "exact Riemann solution".into(),
+            l1_rho: er,
+            l1_u: eu,
+            l1_p: ep,
+            range,
+        }),
+        Err(e) => error(e),
+    }
+}
+
+/// The blast front against the Sedov-Taylor solution of energy `energy` in density `rho0`.
+fn sedov_check<const D: usize>(
+    p: &Particles<D>,
+    gamma: f64,
+    energy: f64,
+    rho0: f64,
+    t: f64,
+) -> Verification {
+    let sed = match Sedov::new(gamma, D) {
+        Ok(s) => s,
+        Err(e) => return error(e),
+    };
+    let r_exact = sed.shock_radius(energy, rho0, t);
+    let hmed = {
+        let mut h: Vec<f64> = p.h[..p.n_real].to_vec();
+        h.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        h[h.len() / 2]
+    };
+    let dr = 0.5 * hmed;
+    match blast_front(p, rho0, dr) {
+        Some((rs, rpk, rho_pk)) => Verification::Sedov(SedovCheck {
+            reference: "Sedov-Taylor similarity solution".into(),
+            xi0: sed.xi0(),
+            r_shock_exact: r_exact,
+            r_shock_sph: rs,
+            r_shock_rel_error: (rs - r_exact) / r_exact,
+            r_peak_sph: rpk,
+            rho_peak_sph: rho_pk,
+            rho_peak_exact: rho0 * (gamma + 1.0) / (gamma - 1.0),
+        }),
+        None => error("no blast front found".into()),
     }
 }

@@ -41,6 +41,17 @@ fn column(head: &[String], name: &str) -> Option<usize> {
 /// Draws every figure the folder's files allow; returns the PNG files written.
 pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
     let mut out = Vec::new();
+    gauges_figure(dir, &mut out)?;
+    profiles_figure(dir, &mut out)?;
+    peaks_figure(dir, &mut out)?;
+    snapshots_figure(dir, &mut out)?;
+    equilibrium_figure(dir, &mut out)?;
+    energy_figure(dir, &mut out)?;
+    Ok(out)
+}
+
+/// `gauges.png`: the pressure history of every gauge.
+fn gauges_figure(dir: &Path, out: &mut Vec<PathBuf>) -> io::Result<()> {
     let g = dir.join("gauges.csv");
     if g.exists() {
         let (head, rows) = read_csv(&g)?;
@@ -59,6 +70,11 @@ pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
             out.push(f);
         }
     }
+    Ok(())
+}
+
+/// `profiles.png`: the 1D pressure profiles, with the exact solution where it was written.
+fn profiles_figure(dir: &Path, out: &mut Vec<PathBuf>) -> io::Result<()> {
     let mut profiles: Vec<PathBuf> = fs::read_dir(dir)?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| {
@@ -95,6 +111,11 @@ pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
         plot.write_png(&f)?;
         out.push(f);
     }
+    Ok(())
+}
+
+/// `peaks.png`: the underwater explosion's peaks against Cole's law.
+fn peaks_figure(dir: &Path, out: &mut Vec<PathBuf>) -> io::Result<()> {
     let pk = dir.join("peaks.csv");
     if pk.exists() {
         let (head, rows) = read_csv(&pk)?;
@@ -123,6 +144,12 @@ pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
             out.push(f);
         }
     }
+    Ok(())
+}
+
+/// `particles_NNNN_density.png` and `_pressure.png`: scatter plots of the 2D particle
+/// snapshots.
+fn snapshots_figure(dir: &Path, out: &mut Vec<PathBuf>) -> io::Result<()> {
     let snaps = dir.join("snapshots.csv");
     if snaps.exists() {
         let (_, rows) = read_csv(&snaps)?;
@@ -160,6 +187,12 @@ pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
             }
         }
     }
+    Ok(())
+}
+
+/// `equilibrium.png`: the chamber pressure: mean of the gauges, volume-averaged gas and
+/// each gauge's reading for the settling test.
+fn equilibrium_figure(dir: &Path, out: &mut Vec<PathBuf>) -> io::Result<()> {
     let eq = dir.join("equilibrium.csv");
     if eq.exists() {
         let (head, rows) = read_csv(&eq)?;
@@ -188,6 +221,11 @@ pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
             out.push(f);
         }
     }
+    Ok(())
+}
+
+/// `energy.png`: the kinetic, internal and total energy history.
+fn energy_figure(dir: &Path, out: &mut Vec<PathBuf>) -> io::Result<()> {
     let h = dir.join("history.csv");
     if h.exists() {
         let (head, rows) = read_csv(&h)?;
@@ -206,7 +244,7 @@ pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
             out.push(f);
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// At most about `n` points, evenly picked (keeps plots light).
