@@ -62,12 +62,16 @@ pub struct Summary {
     pub fixed_particles: usize,
     pub steps: u64,
     /// Time reached, s.
+    #[serde(deserialize_with = "nan_null")]
     pub t_end: f64,
     /// Wall-clock time of the run, s.
+    #[serde(deserialize_with = "nan_null")]
     pub wall_s: f64,
     /// Worker threads of the run.
     pub threads: usize,
+    #[serde(deserialize_with = "nan_null")]
     pub particle_steps_per_s: f64,
+    #[serde(deserialize_with = "nan_null")]
     pub pair_interactions_per_s: f64,
     /// `(M_end - M_0) / M_0`.
     #[serde(deserialize_with = "nan_null")]
@@ -185,7 +189,9 @@ pub struct EquilibriumSummary {
     pub settled: bool,
     /// Relative spread of the gauges' window means.
     pub spread: Option<f64>,
+    #[serde(deserialize_with = "nan_null")]
     pub window: f64,
+    #[serde(deserialize_with = "nan_null")]
     pub tolerance: f64,
     pub reads: Reads,
     pub definition: String,
@@ -229,6 +235,7 @@ pub enum Verification {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ColeCheck {
     pub reference: String,
+    #[serde(deserialize_with = "nan_null")]
     pub charge_mass: f64,
     pub peaks: Vec<ColePeak>,
 }
@@ -253,6 +260,7 @@ pub struct ColePeak {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TaylorCheck {
     pub reference: String,
+    #[serde(deserialize_with = "nan_null")]
     pub gamma: f64,
     pub metrics: SlabMetrics,
 }
@@ -274,7 +282,9 @@ pub struct RiemannCheck {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SedovCheck {
     pub reference: String,
+    #[serde(deserialize_with = "nan_null")]
     pub xi0: f64,
+    #[serde(deserialize_with = "nan_null")]
     pub r_shock_exact: f64,
     #[serde(deserialize_with = "nan_null")]
     pub r_shock_sph: f64,
@@ -284,6 +294,7 @@ pub struct SedovCheck {
     pub r_peak_sph: f64,
     #[serde(deserialize_with = "nan_null")]
     pub rho_peak_sph: f64,
+    #[serde(deserialize_with = "nan_null")]
     pub rho_peak_exact: f64,
 }
 
