@@ -2,10 +2,11 @@
 //! writes a report folder (`report.md` with the paper's published numbers beside ours, and
 //! the figures as PNG).
 
+use crate::job::observer::RunObserver;
 use crate::job::sweep::{self, Point};
+use crate::measure::summary::{Summary, Verification};
 use crate::output::plot::{Plot, Series};
 use crate::setup::case::CaseSource;
-use serde_json::Value;
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -54,10 +55,48 @@ fn job(key: &'static str, case: &'static str, label: &str, set: Vec<String>) -> 
     }
 }
 
-/// Runs everything and writes `report.md`; returns its path.
-pub fn reproduce(opts: &PaperOptions) -> anyhow::Result<PathBuf> {
+/// Runs everything, reporting each run's start and end to `obs`, and writes `report.md`;
+/// returns its path.
+pub fn reproduce(opts: &PaperOptions, obs: &dyn RunObserver) -> anyhow::Result<PathBuf> {
     let started = Instant::now();
     std::fs::create_dir_all(&opts.out)?;
+    let jobs = job_list(opts);
+    let summaries = run_jobs(&jobs, opts, obs)?;
+    let get = |key: &str| -> Vec<(&Job, &Summary)> {
+        jobs.iter()
+            .zip(&summaries)
+            .filter(|(j, _)| j.key == key)
+            .filter_map(|(j, s)| s.as_ref().map(|s| (j, s)))
+            .collect()
+    };
+    let mut md = header(opts);
+    if !opts.chamber_only {
+        verification_section(&mut md, &get("slab-wall"), &get("slab-free"), &get("undex"));
+    }
+    let air = get("air");
+    let contact = get("contact");
+    let gap = get("gap");
+    chamber_section(&mut md, &opts.out, &air, &contact, &gap)?;
+    let wall = started.elapsed().as_secs_f64();
+    let _ = writeln!(
+        md,
+        "\n## Run time\n\n{} runs in {:.0} s ({:.1} min) of wall time, {} at a time with {} \
+         thread(s) each, on a machine with {} cores.\n",
+        jobs.len(),
+        wall,
+        wall / 60.0,
+        opts.jobs,
+        opts.threads,
+        std::thread::available_parallelism().map_or(0, |n| n.get())
+    );
+    let path = opts.out.join("report.md");
+    crate::output::files::write_atomic(&path, |w| w.write_all(md.as_bytes()))?;
+    Ok(path)
+}
+
+/// The runs of the reproduction: the verification cases (unless `chamber_only`), then the
+/// chamber without water, the contact shields of Table 4 and the air-gap cases.
+fn job_list(opts: &PaperOptions) -> Vec<Job> {
     let cs = |extra: &[String]| {
         let mut v = opts.chamber_set.clone();
         v.extend(extra.iter().cloned());
@@ -86,10 +125,19 @@ pub fn reproduce(opts: &PaperOptions) -> anyhow::Result<PathBuf> {
             cs(&[format!("chamber.gap={g}"), format!("chamber.water={w}")]),
         ));
     }
+    jobs
+}
+
+/// Runs every job, `opts.jobs` at a time; the summaries in the order of `jobs`.
+fn run_jobs(
+    jobs: &[Job],
+    opts: &PaperOptions,
+    obs: &dyn RunObserver,
+) -> anyhow::Result<Vec<Option<Summary>>> {
     // one pool of runs for all cases, `jobs` at a time, the long chamber runs first so that
     // the short ones fill the gaps at the end
     let mut sources: Vec<(&str, CaseSource)> = Vec::new();
-    for j in &jobs {
+    for j in jobs {
         if !sources.iter().any(|(c, _)| *c == j.case) {
             sources.push((j.case, CaseSource::resolve(j.case)?));
         }
@@ -101,18 +149,16 @@ pub fn reproduce(opts: &PaperOptions) -> anyhow::Result<PathBuf> {
         .iter()
         .map(|&k| (src_of(jobs[k].case), jobs[k].point.clone()))
         .collect();
-    let res = sweep::run_many(&runs, &opts.out.join("runs"), opts.jobs, opts.threads)?;
-    let mut summaries: Vec<Option<Value>> = vec![None; jobs.len()];
+    let res = sweep::run_many(&runs, &opts.out.join("runs"), opts.jobs, opts.threads, obs)?;
+    let mut summaries: Vec<Option<Summary>> = vec![None; jobs.len()];
     for (k, s) in order.into_iter().zip(res) {
         summaries[k] = Some(s);
     }
-    let get = |key: &str| -> Vec<(&Job, &Value)> {
-        jobs.iter()
-            .zip(&summaries)
-            .filter(|(j, _)| j.key == key)
-            .filter_map(|(j, s)| s.as_ref().map(|s| (j, s)))
-            .collect()
-    };
+    Ok(summaries)
+}
+
+/// The report's title and the paragraph on how it was made.
+fn header(opts: &PaperOptions) -> String {
     let mut md = String::new();
     let _ = writeln!(
         md,
@@ -130,43 +176,23 @@ pub fn reproduce(opts: &PaperOptions) -> anyhow::Result<PathBuf> {
             opts.chamber_set.join(" ")
         }
     );
-    if !opts.chamber_only {
-        verification_section(&mut md, &get("slab-wall"), &get("slab-free"), &get("undex"));
-    }
-    let air = get("air");
-    let contact = get("contact");
-    let gap = get("gap");
-    chamber_section(&mut md, &opts.out, &air, &contact, &gap)?;
-    let wall = started.elapsed().as_secs_f64();
-    let _ = writeln!(
-        md,
-        "\n## Run time\n\n{} runs in {:.0} s ({:.1} min) of wall time, {} at a time with {} \
-         thread(s) each, on a machine with {} cores.\n",
-        jobs.len(),
-        wall,
-        wall / 60.0,
-        opts.jobs,
-        opts.threads,
-        std::thread::available_parallelism().map_or(0, |n| n.get())
-    );
-    let path = opts.out.join("report.md");
-    crate::output::files::write_atomic(&path, |w| w.write_all(md.as_bytes()))?;
-    Ok(path)
+    md
 }
 
 fn rel(run_label: &str, file: &str) -> String {
     format!("runs/{}/{file}", sweep::folder_name(run_label))
 }
 
-fn f(v: &Value) -> f64 {
-    v.as_f64().unwrap_or(f64::NAN)
+/// A number that may be missing, NaN when it is.
+fn f(v: Option<f64>) -> f64 {
+    v.unwrap_or(f64::NAN)
 }
 
 fn verification_section(
     md: &mut String,
-    wall: &[(&Job, &Value)],
-    free: &[(&Job, &Value)],
-    undex: &[(&Job, &Value)],
+    wall: &[(&Job, &Summary)],
+    free: &[(&Job, &Summary)],
+    undex: &[(&Job, &Summary)],
 ) {
     let _ = writeln!(md, "## Section 5: verification\n");
     let _ = writeln!(
@@ -176,17 +202,21 @@ fn verification_section(
          | run | peak / p_CJ | front x (m) | exact front (m) | plateau / exact | L1(p) rel | status |\n|---|---|---|---|---|---|---|"
     );
     for (j, s) in wall.iter().chain(free) {
-        let m = &s["verification"]["metrics"];
+        let m = match &s.verification {
+            Some(Verification::Taylor(c)) => Some(c.metrics),
+            _ => None,
+        };
+        let m = |what: fn(&crate::measure::verify::SlabMetrics) -> f64| f(m.as_ref().map(what));
         let _ = writeln!(
             md,
             "| {} | {:.3} | {:.4} | {:.4} | {:.3} | {:.3} | {} |",
             j.point.label,
-            f(&m["peak_p"]) / f(&m["p_cj"]),
-            f(&m["front_x"]),
-            f(&m["front_exact"]),
-            f(&m["plateau_p"]) / f(&m["plateau_exact"]),
-            f(&m["l1_rel"]),
-            s["status"].as_str().unwrap_or("?")
+            m(|m| m.peak_p) / m(|m| m.p_cj),
+            m(|m| m.front_x),
+            m(|m| m.front_exact),
+            m(|m| m.plateau_p) / m(|m| m.plateau_exact),
+            m(|m| m.l1_rel),
+            s.status
         );
     }
     for (j, _) in wall.iter().chain(free) {
@@ -207,15 +237,19 @@ fn verification_section(
         "### Spherical underwater explosion (Fig. 5)\n\n| gauge | R/a | SPH peak (MPa) | Cole (MPa) | SPH/Cole |\n|---|---|---|---|---|"
     );
     for (j, s) in undex {
-        for r in s["verification"]["peaks"].as_array().into_iter().flatten() {
+        let peaks = match &s.verification {
+            Some(Verification::Cole(c)) => &c.peaks[..],
+            _ => &[],
+        };
+        for r in peaks {
             let _ = writeln!(
                 md,
                 "| {} | {:.1} | {:.2} | {:.2} | {:.3} |",
-                r["gauge"].as_str().unwrap_or(""),
-                f(&r["r_over_a"]),
-                f(&r["peak_sph"]) / 1e6,
-                f(&r["peak_cole"]) / 1e6,
-                f(&r["ratio"])
+                r.gauge,
+                r.r_over_a,
+                r.peak_sph / 1e6,
+                r.peak_cole / 1e6,
+                r.ratio
             );
         }
         let _ = writeln!(
@@ -234,34 +268,52 @@ fn verification_section(
 }
 
 /// Gauge names of a summary in order.
-fn gauge_names(s: &Value) -> Vec<String> {
-    s["gauges"]
-        .as_array()
-        .into_iter()
-        .flatten()
-        .map(|g| g["name"].as_str().unwrap_or("?").to_string())
-        .collect()
+fn gauge_names(s: &Summary) -> Vec<String> {
+    s.gauges.iter().map(|g| g.name.clone()).collect()
 }
 
-fn gauge_value(s: &Value, k: usize, what: &str) -> f64 {
-    f(&s["gauges"][k][what])
+/// Gauge `k`'s peak pressure, Pa.
+fn peak(s: &Summary, k: usize) -> f64 {
+    s.gauge_peak(k)
+}
+
+/// Gauge `k`'s arrival time, s.
+fn arrival(s: &Summary, k: usize) -> f64 {
+    s.gauge_arrival(k)
+}
+
+/// Displays like the JSON value of an optional flag: `true`, `false` or `null`.
+fn flag(b: Option<bool>) -> String {
+    b.map_or("null".into(), |b| b.to_string())
 }
 
 fn chamber_section(
     md: &mut String,
     out: &Path,
-    air: &[(&Job, &Value)],
-    contact: &[(&Job, &Value)],
-    gap: &[(&Job, &Value)],
+    air: &[(&Job, &Summary)],
+    contact: &[(&Job, &Summary)],
+    gap: &[(&Job, &Summary)],
 ) -> anyhow::Result<()> {
     let _ = writeln!(md, "## Section 7: TNT in a rigidly confined chamber\n");
     let Some((aj, a)) = air.first() else {
         let _ = writeln!(md, "(the no-water run is missing)");
         return Ok(());
     };
-    let p_air = f(&a["equilibrium_p"]);
-    let e0 = f(&a["energy_initial"]);
-    let bracket = &a["equilibrium"]["energy_bracket"];
+    let p_air = f(a.equilibrium_p());
+    air_part(md, out, &aj.point.label, a, p_air);
+    let rows = contact_table(md, a, contact, p_air);
+    contact_ratios(md, a, contact);
+    contact_figures(md, out, a, contact, &rows)?;
+    gap_table(md, out, gap, p_air);
+    discussion(md, p_air, &rows, gap, a, contact);
+    Ok(())
+}
+
+/// The chamber, the definitions, and the run without water (Figs. 7, 8).
+fn air_part(md: &mut String, out: &Path, label: &str, a: &Summary, p_air: f64) {
+    let e0 = a.energy_initial;
+    let eq = a.equilibrium();
+    let bracket = eq.and_then(|e| e.energy_bracket);
     let _ = writeln!(
         md,
         "Chamber: quarter model, walls at x = y = L = 0.5 m (REFERENCE.md section 4; the paper \
@@ -277,7 +329,7 @@ fn chamber_section(
          the mean stays within 0.2 of its window mean (`crate::measure::equilibrium`); the \
          run stops there, or at 5 ms with `settled: false` and the mean over the last \
          window.\n",
-        a["particles"]
+        a.particles
     );
     let _ = writeln!(
         md,
@@ -286,14 +338,14 @@ fn chamber_section(
          | energy bracket 0.3 E/A - 0.4 E/A (bar) | {:.1} - {:.1} (within: {}) | (48.3 fits L = 0.525-0.61 m) |\n\
          | total energy E (MJ/m) | {:.3} | - |\n| energy drift | {:+.2e} | - |\n| escaped particles | {} | - |\n",
         p_air / 1e5,
-        a["equilibrium"]["settled"],
-        f(&a["equilibrium"]["t"]) * 1e3,
-        f(&bracket["low"]) / 1e5,
-        f(&bracket["high"]) / 1e5,
-        bracket["within"],
+        flag(eq.map(|e| e.settled)),
+        f(eq.and_then(|e| e.t)) * 1e3,
+        f(bracket.map(|b| b.low)) / 1e5,
+        f(bracket.map(|b| b.high)) / 1e5,
+        flag(bracket.map(|b| b.within)),
         e0 / 1e6,
-        f(&a["energy_drift"]),
-        a["escaped_particles"]
+        a.energy_drift,
+        a.escaped_particles
     );
     let names = gauge_names(a);
     let _ = writeln!(md, "| gauge | peak (MPa) | arrival (us) |\n|---|---|---|");
@@ -301,18 +353,27 @@ fn chamber_section(
         let _ = writeln!(
             md,
             "| {n} | {:.2} | {:.1} |",
-            gauge_value(a, k, "peak_p") / 1e6,
-            gauge_value(a, k, "arrival_t") * 1e6
+            peak(a, k) / 1e6,
+            arrival(a, k) * 1e6
         );
     }
     let _ = writeln!(
         md,
         "\n![gauge histories in air (Fig. 8)]({})\n\n![gas pressure]({})\n",
-        rel(&aj.point.label, "gauges.png"),
-        rel(&aj.point.label, "equilibrium.png")
+        rel(label, "gauges.png"),
+        rel(label, "equilibrium.png")
     );
-    snapshot_links(md, &aj.point.label, out, "Fig. 7: explosion in air");
-    // Table 4
+    snapshot_links(md, label, out, "Fig. 7: explosion in air");
+}
+
+/// Table 4: the equilibrium pressure behind each contact shield; returns (thickness,
+/// p_eq / p_eq without water) per shield.
+fn contact_table(
+    md: &mut String,
+    a: &Summary,
+    contact: &[(&Job, &Summary)],
+    p_air: f64,
+) -> Vec<(f64, f64)> {
     let _ = writeln!(
         md,
         "### Contact water shield (Table 4, Figs. 9-12)\n\n| water thickness | p_eq (bar) | settled at | normalised (%) | paper p_eq (bar) | paper (%) | energy drift | status |\n|---|---|---|---|---|---|---|---|"
@@ -322,12 +383,12 @@ fn chamber_section(
         "| 0 | {:.1} | {} | 100 | 48.3 | 100 | {:+.2e} | {} |",
         p_air / 1e5,
         settled_at(a),
-        f(&a["energy_drift"]),
-        a["status"].as_str().unwrap_or("?")
+        a.energy_drift,
+        a.status
     );
     let mut rows = Vec::new();
     for ((_, s), (w, pp)) in contact.iter().zip(&TABLE4[1..]) {
-        let p = f(&s["equilibrium_p"]);
+        let p = f(s.equilibrium_p());
         rows.push((*w, p / p_air));
         let _ = writeln!(
             md,
@@ -336,21 +397,16 @@ fn chamber_section(
             settled_at(s),
             100.0 * p / p_air,
             100.0 * pp / 48.3,
-            f(&s["energy_drift"]),
-            s["status"].as_str().unwrap_or("?")
+            s.energy_drift,
+            s.status
         );
     }
-    // Figs 9 and 10: normalised peaks and arrivals against thickness
-    let mut peak_plot = Plot::new(
-        "Normalised peak pressure (Fig. 9)",
-        "water thickness / 0.025 m",
-        "peak / peak without water",
-    );
-    let mut arr_plot = Plot::new(
-        "Normalised arrival time (Fig. 10)",
-        "water thickness / 0.025 m",
-        "arrival / arrival without water",
-    );
+    rows
+}
+
+/// Each contact shield's peaks and arrivals over those without water.
+fn contact_ratios(md: &mut String, a: &Summary, contact: &[(&Job, &Summary)]) {
+    let names = gauge_names(a);
     let _ = writeln!(
         md,
         "\n| water thickness | {} |\n|---|{}",
@@ -367,23 +423,46 @@ fn chamber_section(
             let _ = write!(
                 row,
                 " {:.3} | {:.3} |",
-                gauge_value(s, k, "peak_p") / gauge_value(a, k, "peak_p"),
-                gauge_value(s, k, "arrival_t") / gauge_value(a, k, "arrival_t")
+                peak(s, k) / peak(a, k),
+                arrival(s, k) / arrival(a, k)
             );
         }
         let _ = writeln!(md, "{row}");
     }
+}
+
+/// Figs. 9 and 10 (normalised peaks and arrivals against the thickness), Table 4 as a
+/// figure, and the snapshots of the thickness-1 shield.
+fn contact_figures(
+    md: &mut String,
+    out: &Path,
+    a: &Summary,
+    contact: &[(&Job, &Summary)],
+    rows: &[(f64, f64)],
+) -> anyhow::Result<()> {
+    let names = gauge_names(a);
+    // Figs 9 and 10: normalised peaks and arrivals against thickness
+    let mut peak_plot = Plot::new(
+        "Normalised peak pressure (Fig. 9)",
+        "water thickness / 0.025 m",
+        "peak / peak without water",
+    );
+    let mut arr_plot = Plot::new(
+        "Normalised arrival time (Fig. 10)",
+        "water thickness / 0.025 m",
+        "arrival / arrival without water",
+    );
     for (k, n) in names.iter().enumerate() {
-        let pts = |what: &str| -> Vec<(f64, f64)> {
+        let pts = |what: fn(&Summary, usize) -> f64| -> Vec<(f64, f64)> {
             contact
                 .iter()
                 .zip(&TABLE4[1..])
-                .map(|((_, s), (w, _))| (*w, gauge_value(s, k, what) / gauge_value(a, k, what)))
+                .map(|((_, s), (w, _))| (*w, what(s, k) / what(a, k)))
                 .filter(|p| p.1.is_finite())
                 .collect()
         };
-        peak_plot = peak_plot.series(Series::line_markers(n.clone(), pts("peak_p")));
-        arr_plot = arr_plot.series(Series::line_markers(n.clone(), pts("arrival_t")));
+        peak_plot = peak_plot.series(Series::line_markers(n.clone(), pts(peak)));
+        arr_plot = arr_plot.series(Series::line_markers(n.clone(), pts(arrival)));
     }
     let eq_pts: Vec<(f64, f64)> = rows.iter().map(|(w, r)| (*w, 100.0 * r)).collect();
     let paper_pts: Vec<(f64, f64)> = TABLE4.iter().map(|(w, p)| (*w, 100.0 * p / 48.3)).collect();
@@ -415,34 +494,35 @@ fn chamber_section(
             "Figs. 11-12: contact shield, thickness 1",
         );
     }
-    // non-contact
+    Ok(())
+}
+
+/// The air-gap cases (section 7.3): equilibrium pressures and snapshots.
+fn gap_table(md: &mut String, out: &Path, gap: &[(&Job, &Summary)], p_air: f64) {
     let _ = writeln!(
         md,
         "### Air gap before the water (section 7.3, Figs. 13-16)\n\n| gap | water | p_eq (bar) | settled at | normalised (%) | paper (bar) | paper (%) | status |\n|---|---|---|---|---|---|---|---|"
     );
     for ((_, s), (g, w, pb, pc)) in gap.iter().zip(&NON_CONTACT) {
-        let p = f(&s["equilibrium_p"]);
+        let p = f(s.equilibrium_p());
         let _ = writeln!(
             md,
             "| {g} | {w} | {:.1} | {} | {:.1} | {pb} | {pc} | {} |",
             p / 1e5,
             settled_at(s),
             100.0 * p / p_air,
-            s["status"].as_str().unwrap_or("?")
+            s.status
         );
     }
     for (j, _) in gap {
         snapshot_links(md, &j.point.label, out, &j.point.label);
     }
-    discussion(md, p_air, &rows, gap, a, contact);
-    Ok(())
 }
 
 /// When the run's chamber settled (`2.38 ms`), or `not settled (mean of the last window)`.
-fn settled_at(s: &serde_json::Value) -> String {
-    let e = &s["equilibrium"];
-    match (e["settled"].as_bool(), e["t"].as_f64()) {
-        (Some(true), Some(t)) => format!("{:.2} ms", t * 1e3),
+fn settled_at(s: &Summary) -> String {
+    match s.equilibrium().map(|e| (e.settled, e.t)) {
+        Some((true, Some(t))) => format!("{:.2} ms", t * 1e3),
         _ => "not settled (mean of the last window)".into(),
     }
 }
@@ -479,13 +559,73 @@ fn discussion(
     md: &mut String,
     p_air: f64,
     rows: &[(f64, f64)],
-    gap: &[(&Job, &Value)],
-    air: &Value,
-    contact: &[(&Job, &Value)],
+    gap: &[(&Job, &Summary)],
+    air: &Summary,
+    contact: &[(&Job, &Summary)],
 ) {
     let _ = writeln!(md, "### Where we differ from the paper, and why\n");
-    let b = &air["equilibrium"]["energy_bracket"];
-    let (lo, hi) = (f(&b["low"]), f(&b["high"]));
+    air_discussion(md, p_air, air);
+    if let Some(best) = rows
+        .iter()
+        .cloned()
+        .min_by(|a, b| a.1.partial_cmp(&b.1).unwrap_or(std::cmp::Ordering::Equal))
+    {
+        let _ = writeln!(
+            md,
+            "- Contact shields: our lowest normalised equilibrium pressure is {:.1} % at \
+             thickness {} (paper: 17.8 % at 1.0, and a non-monotonic curve 73.7 / 58.8 / \
+             17.8 / 32.7 / 55.5 %). Our scheme conserves total energy (drifts in the table), \
+             and without heat conduction or droplet physics the water can hold only the \
+             energy that the shock and the artificial viscosity put into it, plus its share \
+             of the kinetic energy that is dissipated there; the paper's sharp optimum at \
+             thickness 1 depends on how the energy is shared between water and gas late in \
+             the run, which neither model resolves well (the products start as only 8 x 8 \
+             particles in the quarter at 100 x 100, 3 x 3 at 50 x 50, and are split as \
+             they expand; behind water a few dozen large products particles fill the \
+             region around the axis, and the gas there stays above the air's pressure).",
+            100.0 * best.1,
+            best.0
+        );
+    }
+    let near_reduced = contact.iter().all(|(_, s)| peak(s, 0) < peak(air, 0));
+    let _ = writeln!(
+        md,
+        "- Peak pressures at the nearest gauge are {} by every contact shield (the paper: \
+         reduced at every gauge, most at the nearest).",
+        if near_reduced {
+            "reduced"
+        } else {
+            "not all reduced"
+        }
+    );
+    for (j, s) in gap {
+        let _ = writeln!(
+            md,
+            "- {}: {:.1} % of the no-water equilibrium pressure (paper: 16.6 % for water 1, \
+             23.6 % for water 2).",
+            j.point.label,
+            100.0 * f(s.equilibrium_p()) / p_air
+        );
+    }
+    if !gap.is_empty() {
+        let _ = writeln!(
+            md,
+            "- The gap cases are the least trustworthy here: at 50 x 50 the hot, light gap air \
+             was seen to pass through a shield only 3 particles thick (at 20 us none of the \
+             gap-air particles was left inside the water, and air crossed the water layer \
+             at 10-15 km/s), and reached the nearest gauge ahead of the water; nothing in \
+             the scheme stops one material's particles from passing between another's. \
+             Check the gap runs' snapshots before using their numbers."
+        );
+    }
+    let _ = writeln!(md);
+}
+
+/// The no-water run against the paper and the energy bracket.
+fn air_discussion(md: &mut String, p_air: f64, air: &Summary) {
+    let eq = air.equilibrium();
+    let b = eq.and_then(|e| e.energy_bracket);
+    let (lo, hi) = (f(b.map(|b| b.low)), f(b.map(|b| b.high)));
     let where_ = if p_air < lo {
         "below"
     } else if p_air > hi {
@@ -510,63 +650,7 @@ fn discussion(
         100.0 * (p_air / 48.3e5 - 1.0),
         lo / 1e5,
         hi / 1e5,
-        f(&air["equilibrium"]["gas_volume_average_p"]) / 1e5,
-        f(&air["equilibrium"]["kinetic_fraction"]),
+        f(eq.and_then(|e| e.gas_volume_average_p)) / 1e5,
+        f(eq.and_then(|e| e.kinetic_fraction)),
     );
-    if let Some(best) = rows
-        .iter()
-        .cloned()
-        .min_by(|a, b| a.1.partial_cmp(&b.1).unwrap_or(std::cmp::Ordering::Equal))
-    {
-        let _ = writeln!(
-            md,
-            "- Contact shields: our lowest normalised equilibrium pressure is {:.1} % at \
-             thickness {} (paper: 17.8 % at 1.0, and a non-monotonic curve 73.7 / 58.8 / \
-             17.8 / 32.7 / 55.5 %). Our scheme conserves total energy (drifts in the table), \
-             and without heat conduction or droplet physics the water can hold only the \
-             energy that the shock and the artificial viscosity put into it, plus its share \
-             of the kinetic energy that is dissipated there; the paper's sharp optimum at \
-             thickness 1 depends on how the energy is shared between water and gas late in \
-             the run, which neither model resolves well (the products start as only 8 x 8 \
-             particles in the quarter at 100 x 100, 3 x 3 at 50 x 50, and are split as \
-             they expand; behind water a few dozen large products particles fill the \
-             region around the axis, and the gas there stays above the air's pressure).",
-            100.0 * best.1,
-            best.0
-        );
-    }
-    let near_reduced = contact
-        .iter()
-        .all(|(_, s)| gauge_value(s, 0, "peak_p") < gauge_value(air, 0, "peak_p"));
-    let _ = writeln!(
-        md,
-        "- Peak pressures at the nearest gauge are {} by every contact shield (the paper: \
-         reduced at every gauge, most at the nearest).",
-        if near_reduced {
-            "reduced"
-        } else {
-            "not all reduced"
-        }
-    );
-    for (j, s) in gap {
-        let _ = writeln!(
-            md,
-            "- {}: {:.1} % of the no-water equilibrium pressure (paper: 16.6 % for water 1, \
-             23.6 % for water 2).",
-            j.point.label,
-            100.0 * f(&s["equilibrium_p"]) / p_air
-        );
-    }
-    if !gap.is_empty() {
-        let _ = writeln!(
-            md,
-            "- The gap cases are the least trustworthy here: at 50 x 50 the hot, light gap air \
-             was seen to pass through a shield only 3 particles thick (at 20 us none of the \
-             gap-air particles was left inside the water, and air crossed the water layer \
-             at 10-15 km/s), and reached the nearest gauge ahead of the water; nothing in \
-             the scheme stops one material's particles from passing between another's. \
-             Check the gap runs' snapshots before using their numbers."
-        );
-    }
-    let _ = writeln!(md);
 }
