@@ -121,7 +121,7 @@ fn results_do_not_depend_on_thread_count() {
 }
 
 /// TNT slab detonation (paper Figs 3-4) against the CJ detonation + Taylor wave of
-/// REFERENCE.md section 2. The analytic curve uses Table 1's p_CJ = 21 GPa (gamma = 2.73):
+/// docs/detonation.md. The analytic curve uses Table 1's p_CJ = 21 GPa (gamma = 2.73):
 /// the JWL products of the simulation detonate to that CJ state (JWL gives 20.99 GPa at the
 /// CJ point), so the gamma = 3 curve (19.57 GPa) would misplace the whole fan by 7 %.
 /// Resolution 2000 particles on 0.1 m (half the case's 4000) to keep the suite fast.

@@ -1,5 +1,5 @@
 //! Quasi-1D bookkeeping of the simulation (cylindrical and spherical symmetry of a 1D
-//! case, REFERENCE.md section 3; the factors are [`crate::physics::scheme::GeoFactors`]):
+//! case, docs/equations.md; the factors are [`crate::physics::scheme::GeoFactors`]):
 //! the initial radii, the factors `g = (r/r0)^n` at the current state, and the true-mass
 //! weights of the diagnostics (mass, energies), which are 1 in planar geometry.
 

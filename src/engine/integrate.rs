@@ -1,5 +1,5 @@
 //! The one place that owns the time loop: leapfrog integration, eq. (18), with the time
-//! step (19) as corrected in REFERENCE.md section 7.
+//! step (19) as corrected in docs/pitfalls.md.
 //!
 //! The leapfrog is written in its kick-drift-kick form, which is eq. (18) with the
 //! half-step velocities made explicit and allows a variable step:

@@ -1,7 +1,7 @@
 //! Particle splitting (adaptive refinement) of particles that have grown much bigger than
 //! their neighbours.
 //!
-//! With the paper's masses (rho x cell area, REFERENCE.md section 4) the TNT charge of the
+//! With the paper's masses (rho x cell area, docs/chamber.md) the TNT charge of the
 //! chamber is 9 (50 x 50) or 64 (100 x 100) particles, each about 1000 times heavier than
 //! the air beside it. Expanding to fill most of the chamber, each products particle would
 //! have to grow to hundreds of air-particle volumes: one particle cannot describe that

@@ -6,7 +6,7 @@
 //! `h_i` is rescaled by the relaxation factor `theta = (N0/N_i)^(1/d)` (bounded number of
 //! iterations). The change of `h` in one step is bounded to `[shrink, grow]` times its
 //! value at the start of the step and to `[h_min, h_max]`; every time a bound bites it is
-//! counted (REFERENCE.md section 7).
+//! counted (docs/pitfalls.md).
 
 use crate::engine::neighbors::Grid;
 use crate::engine::particles::Particles;

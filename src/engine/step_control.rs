@@ -1,5 +1,5 @@
 //! Step control: the stable time step of the leapfrog, eq. (19) as corrected in
-//! REFERENCE.md section 7, and the other criteria that bound it, with the parameters of
+//! docs/pitfalls.md, and the other criteria that bound it, with the parameters of
 //! the case's `[time]` stepping ([`StepParams`]).
 
 use crate::engine::particles::Particles;
@@ -17,7 +17,7 @@ pub struct StepParams {
     pub courant: f64,
     /// Largest step, s (0 = none).
     pub dt_max: f64,
-    /// Floor on the squared sound speed, m^2/s^2 (REFERENCE.md section 1).
+    /// Floor on the squared sound speed, m^2/s^2 (docs/eos.md).
     pub c2_floor: f64,
     /// The run stops when the stable step falls below this fraction of the first step.
     pub dt_collapse: f64,
@@ -41,7 +41,7 @@ impl Default for StepParams {
 }
 
 /// The stable step of the real particles with the particle and the criterion that set it:
-/// eq. (19) corrected (REFERENCE.md section 7),
+/// eq. (19) corrected (docs/pitfalls.md),
 /// `dt = min_i xi h_i / (h_i |div v_i| + c_i + 1.2 (alpha c_i + beta max(h_i |div v_i|, mu_i)))`
 /// with `mu_i` the largest pair `mu_ij` of the viscosity, eq. (15); `dt <= xi sqrt(h_i/|a_i|)`,
 /// `dt <= xi h_i / max_j |v_ij|` (no neighbour moves more than a fraction of `h` in one

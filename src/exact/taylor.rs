@@ -4,7 +4,7 @@
 //! on the plane `x = 0` at `t = 0`; the front runs to `+x` at the detonation
 //! velocity `D`. The products are a polytropic gas `p = K rho^gamma`
 //! (index `gamma`), the unreacted explosive is at rest with `p = 0`
-//! (REFERENCE.md §2). The flow depends on `x/t` only (Taylor 1950, "The
+//! (docs/detonation.md). The flow depends on `x/t` only (Taylor 1950, "The
 //! dynamics of the combustion products behind plane and spherical
 //! detonation fronts in explosives", Proc. R. Soc. A 200, 235; Zel'dovich &
 //! Raizer 1967 ch. I, Courant & Friedrichs 1948 ch. III on centred simple
@@ -21,7 +21,7 @@
 //!   from the front: `c = ((gamma-1) x/t + D)/(gamma+1)`,
 //!   `u = (2/(gamma+1)) (x/t - D/2)`, and isentropic
 //!   `p = p_CJ (c/c_CJ)^(2 gamma/(gamma-1))`,
-//!   `rho = rho_CJ (c/c_CJ)^(2/(gamma-1))` (REFERENCE.md §2).
+//!   `rho = rho_CJ (c/c_CJ)^(2/(gamma-1))` (docs/detonation.md).
 //! * Rigid wall at `x = 0`: the fan ends where `u = 0`, i.e. `x/t = D/2`,
 //!   `c = D/2`; the gas is at rest on `0 <= x <= D t/2`.
 //! * Free end (vacuum for `x < 0`): the fan continues to the escape front
@@ -190,7 +190,7 @@ mod tests {
 
     #[test]
     fn gamma3_cj_state() {
-        // REFERENCE.md §2: p_CJ = rho0 D^2/4 = 19.57 GPa, u_CJ = D/4,
+        // docs/detonation.md: p_CJ = rho0 D^2/4 = 19.57 GPa, u_CJ = D/4,
         // rho_CJ = 4 rho0/3, c_CJ = 3D/4.
         let w = tnt(3.0, EndCondition::RigidWall);
         assert!(w.validate().is_ok());
@@ -203,7 +203,7 @@ mod tests {
 
     #[test]
     fn general_gamma_reduces_to_gamma3_closed_forms() {
-        // Fan of REFERENCE.md §2 for gamma = 3, xi = x/(D t):
+        // Fan of docs/detonation.md for gamma = 3, xi = x/(D t):
         // u = D(xi/2 - 1/4), c = D(xi/2 + 1/4), rho = (4 rho0/3)(1+2xi)/3,
         // p = p_CJ ((1+2xi)/3)^3.
         let t = 2.0e-6;
@@ -300,7 +300,7 @@ mod tests {
 
     #[test]
     fn table1_cj_pressure_implies_gamma_2_73() {
-        // REFERENCE.md §2: Table 1's 21 GPa implies gamma ~ 2.73.
+        // docs/detonation.md: Table 1's 21 GPa implies gamma ~ 2.73.
         let g = TaylorWave::gamma_for_p_cj(RHO0, D, 21.0e9);
         assert!((g - 2.73).abs() < 0.005, "{g}");
         assert!(rel(tnt(g, EndCondition::RigidWall).p_cj(), 21.0e9) < 1e-14);

@@ -122,7 +122,7 @@ fn summary<const D: usize>(
 }
 
 /// The initial energy and the chamber area for the energy bracket, when the run holds gas
-/// only (REFERENCE.md section 4: without water, 0.3 E/A <= p_eq <= 0.4 E/A).
+/// only (docs/chamber.md: without water, 0.3 E/A <= p_eq <= 0.4 E/A).
 fn energy_bracket_input<const D: usize>(r: &Running<D>, case: &Case) -> Option<(f64, f64)> {
     let gas = r.sim.gas_materials();
     let only_gas = r

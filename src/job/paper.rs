@@ -316,7 +316,7 @@ fn air_part(md: &mut String, out: &Path, label: &str, a: &Summary, p_air: f64) {
     let bracket = eq.and_then(|e| e.energy_bracket);
     let _ = writeln!(
         md,
-        "Chamber: quarter model, walls at x = y = L = 0.5 m (REFERENCE.md section 4; the paper \
+        "Chamber: quarter model, walls at x = y = L = 0.5 m (docs/chamber.md; the paper \
          does not give the size), {} particles, programmed burn from the centre. The gauges \
          read the chamber air only (Shepard interpolation over the air particles: blind to \
          water spray and to the products, which fill the region around the axis; a gap \

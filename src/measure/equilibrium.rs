@@ -22,7 +22,7 @@
 //! quantity the energy bracket below bounds, so the two together show whether energy is
 //! held by a few compressed particles that the gauges do not see.
 //!
-//! Energy bracket (REFERENCE.md section 4, no water): with the kinetic energy gone, `p A =
+//! Energy bracket (docs/chamber.md, no water): with the kinetic energy gone, `p A =
 //! (gamma - 1) x internal energy` for each gas, 0.3 for the products (JWL at low density)
 //! and 0.4 for air, so `0.3 E / A <= p_eq <= 0.4 E / A` with `E` the total energy and `A`
 //! the chamber area.
@@ -267,7 +267,7 @@ impl Monitor {
     }
 }
 
-/// The energy bracket of REFERENCE.md section 4 for a chamber of area `area` (m^2 per m of
+/// The energy bracket of docs/chamber.md for a chamber of area `area` (m^2 per m of
 /// depth in 2D) holding total energy `energy` (J/m): `(0.3 E/A, 0.4 E/A)`, Pa.
 pub fn energy_bracket(energy: f64, area: f64) -> (f64, f64) {
     (0.3 * energy / area, 0.4 * energy / area)
@@ -475,7 +475,7 @@ mod tests {
     #[test]
     fn bracket_for_the_default_chamber() {
         // 4.370 MJ/m of TNT plus 62.5 kJ/m of air at 1 bar (p V / 0.4) in the 0.5 m x 0.5 m
-        // quarter: REFERENCE.md's 53.2 to 70.9 bar
+        // quarter: docs/chamber.md's 53.2 to 70.9 bar
         let e = 4.370e6 + 1.0e5 * 0.25 / 0.4;
         let (lo, hi) = energy_bracket(e, 0.25);
         assert!((lo - 53.2e5).abs() < 0.05e5 && (hi - 70.9e5).abs() < 0.05e5);

@@ -35,8 +35,8 @@ pub enum Reference {
     /// Sedov-Taylor blast of total energy `energy` (whole space, mirror images included)
     /// at the origin in ambient density `rho0`.
     Sedov { gamma: f64, energy: f64, rho0: f64 },
-    /// Planar CJ detonation initiated at x = 0 followed by the Taylor wave (REFERENCE.md
-    /// section 2) for products as a polytropic gas. Defaults: TNT of Table 1 (rho0 1630,
+    /// Planar CJ detonation initiated at x = 0 followed by the Taylor wave (docs/detonation.md)
+    /// for products as a polytropic gas. Defaults: TNT of Table 1 (rho0 1630,
     /// D 6930) and the gamma that gives Table 1's p_CJ = 21 GPa (gamma = rho0 D^2/p_CJ - 1
     /// = 2.73), because the JWL products of the simulation reach that CJ state; `gamma = 3`
     /// gives the textbook curve with p_CJ = 19.57 GPa.
@@ -139,7 +139,7 @@ impl Reference {
     }
 }
 
-/// Measures of a detonating slab against the Taylor wave at time `t` (REFERENCE.md 2).
+/// Measures of a detonating slab against the Taylor wave at time `t` (docs/detonation.md).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 pub struct SlabMetrics {
     /// Largest SPH pressure (the front peak), Pa.

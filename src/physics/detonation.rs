@@ -1,4 +1,4 @@
-//! Programmed burn of high explosives (REFERENCE.md section 2).
+//! Programmed burn of high explosives (docs/detonation.md).
 //!
 //! Each explosive particle gets a burn time `t_b = |x - x_init| / D` once, at set-up: the
 //! detonation front leaves the initiation point (a point in 2D/3D, a plane `x = x_init` in
@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum UnburntModel {
-    /// Inert (p = 0) and held at rest, state unchanged (REFERENCE.md section 2).
+    /// Inert (p = 0) and held at rest, state unchanged (docs/detonation.md).
     Hold,
     /// Free to move; no pressure under expansion, and under compression the pressure of
     /// its EOS above the reference state, `max(0, p(rho, e) - p(rho0, E0))`, so that the

@@ -1,5 +1,5 @@
 //! Materials: a name, an equation of state and optional explosive (burn) data.
-//! Built-in materials carry the paper's Tables 1 and 2 and REFERENCE.md section 1.
+//! Built-in materials carry the paper's Tables 1 and 2 and docs/eos.md.
 
 use crate::physics::eos::{Eos, IdealGas, Inert, Jwl, MieGruneisen, WaterPoly};
 use serde::{Deserialize, Serialize};

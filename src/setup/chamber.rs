@@ -1,4 +1,4 @@
-//! The paper's confined-chamber setups (sections 6-7, Fig. 6; REFERENCE.md section 4): a
+//! The paper's confined-chamber setups (sections 6-7, Fig. 6; docs/chamber.md): a
 //! square TNT charge of half-thickness `a` at the centre of a rigid square chamber, modelled
 //! as a quarter with symmetry planes x = 0 and y = 0 and rigid walls at x = L and y = L,
 //! optionally surrounded by an air gap and a square water shield.
@@ -20,7 +20,7 @@ use std::collections::BTreeMap;
 #[serde(default, deny_unknown_fields)]
 pub struct ChamberSpec {
     /// Quarter-chamber side L, m: the chamber is 2L x 2L with walls at x = L and y = L
-    /// (REFERENCE.md section 4: L = 0.5 m by default; the paper does not give it).
+    /// (docs/chamber.md: L = 0.5 m by default; the paper does not give it).
     pub half_side: f64,
     /// Half-thickness a of the square charge, m (paper: 0.025, a 0.05 m square).
     pub charge: f64,

@@ -176,7 +176,7 @@ pub enum Layout {
         /// Coordinates (m, the same on every axis, beyond the origin) that must fall on
         /// cell edges, e.g. material interfaces and the wall: the cells between two breaks
         /// keep the geometric progression, their number rounded and their widths scaled
-        /// so that the segment is filled exactly (REFERENCE.md section 4). Give the same
+        /// so that the segment is filled exactly (docs/chamber.md). Give the same
         /// breaks to every region that shares the grid.
         #[serde(default)]
         breaks: Vec<f64>,

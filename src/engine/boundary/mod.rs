@@ -11,7 +11,7 @@
 //! - `symmetry`: normal component reversed, tangential kept (symmetry plane, free-slip wall);
 //! - `no_slip`: the whole velocity reversed (the paper's "opposite velocities");
 //! - `wall`: the `symmetry` mirrors (type II; normal component reversed) plus the type-I
-//!   repulsion of Monaghan (1994), REFERENCE.md section 5,
+//!   repulsion of Monaghan (1994), docs/boundaries.md,
 //!   `F/m = D [(r0/r)^12 - (r0/r)^4] / r` normal to the wall for `r < r0`. The type-I
 //!   particles are taken as a continuous layer on the wall, so the force acts along the
 //!   wall normal at the particle's distance `r` from it; they are not added to the SPH
@@ -39,7 +39,7 @@ pub enum FaceKind {
     /// Mirror plane with the full velocity reversed (the paper's "opposite velocities" of
     /// section 4.5; no repulsion).
     NoSlip,
-    /// Rigid wall (paper section 4.5, REFERENCE.md section 5): type-II mirror particles with
+    /// Rigid wall (paper section 4.5, docs/boundaries.md): type-II mirror particles with
     /// the mirrored velocity (normal component reversed: the inviscid, slip wall, whose
     /// mirror system conserves energy exactly; reversing the tangential component too, as
     /// `no_slip` does, feeds energy into a chamber through the one-sided ghost pairs) plus

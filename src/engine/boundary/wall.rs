@@ -1,5 +1,5 @@
-//! The rigid wall's type-I repulsion (Monaghan 1994; paper section 4.5, REFERENCE.md
-//! section 5): the force, its constants and the step limit that resolves it. The wall's
+//! The rigid wall's type-I repulsion (Monaghan 1994; paper section 4.5, docs/boundaries.md):
+//! the force, its constants and the step limit that resolves it. The wall's
 //! ghosts are the symmetry mirrors ([`super::FaceKind::ghost_velocity`]); a particle found
 //! beyond a wall stops the run ([`super::escaped`]).
 

@@ -32,7 +32,7 @@ impl EquationOfState for IdealGas {
         (self.gamma - 1.0) * rho * e
     }
 
-    /// c^2 = gamma p / rho = gamma (gamma - 1) e (REFERENCE.md 1, from eq. (3)).
+    /// c^2 = gamma p / rho = gamma (gamma - 1) e (docs/eos.md, from eq. (3)).
     #[inline]
     fn sound_speed_sq(&self, _rho: f64, e: f64) -> f64 {
         self.gamma * (self.gamma - 1.0) * e

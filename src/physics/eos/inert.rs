@@ -1,9 +1,9 @@
 //! Inert material: unreacted explosive before the detonation front reaches it
-//! (REFERENCE.md 1: "inert, p = 0, at rest").
+//! (docs/eos.md: "inert, p = 0, at rest").
 
 use crate::physics::eos::EquationOfState;
 
-/// Inert material, p = 0 and c^2 = 0: unreacted explosive (REFERENCE.md 1).
+/// Inert material, p = 0 and c^2 = 0: unreacted explosive (docs/eos.md).
 ///
 /// An empty braced struct (not a unit struct) so that it goes through serde's
 /// internally tagged enum like the other models and still rejects unknown keys.
@@ -18,19 +18,19 @@ impl EquationOfState for Inert {
         false
     }
 
-    /// Inert by design: p = 0 and c = 0 (REFERENCE.md 1).
+    /// Inert by design: p = 0 and c = 0 (docs/eos.md).
     #[inline]
     fn is_inert(&self) -> bool {
         true
     }
 
-    /// p = 0 (REFERENCE.md 1).
+    /// p = 0 (docs/eos.md).
     #[inline]
     fn pressure(&self, _rho: f64, _e: f64) -> f64 {
         0.0
     }
 
-    /// c^2 = 0 (REFERENCE.md 1).
+    /// c^2 = 0 (docs/eos.md).
     #[inline]
     fn sound_speed_sq(&self, _rho: f64, _e: f64) -> f64 {
         0.0

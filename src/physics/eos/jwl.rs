@@ -59,7 +59,7 @@ impl EquationOfState for Jwl {
             + w * rho * e
     }
 
-    /// Derivative of eq. (2), REFERENCE.md 1:
+    /// Derivative of eq. (2), docs/eos.md:
     /// c^2 = (1/rho)[A e^(-R1/eta)(R1/eta - w - w eta/R1) + B e^(-R2/eta)(R2/eta - w - w eta/R2)]
     ///       + w (e + p/rho).
     #[inline]

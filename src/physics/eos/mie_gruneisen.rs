@@ -15,7 +15,7 @@ use crate::physics::eos::EquationOfState;
 /// vanishes at mu ~ 0.44 (p -> infinity well inside the range mu < 0.8 the paper
 /// uses), so they are a transcription error. The usual Steinberg set
 /// S2 = -1.986, S3 = 0.2268 keeps D > 0 up to mu = 0.8 and is used here
-/// (REFERENCE.md 1).
+/// (docs/eos.md).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MieGruneisen {

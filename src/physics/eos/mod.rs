@@ -4,7 +4,7 @@
 //! in J/kg, pressure in Pa, sound speed in m/s. Equation numbers refer to Liu, Liu &
 //! Lam (2002), "Investigations into water mitigation using a meshless particle
 //! method", Shock Waves 12, section 3; corrections and check values are those of
-//! `REFERENCE.md` section 1.
+//! `docs/eos.md`.
 //!
 //! | material                   | model                 | file               |
 //! |----------------------------|-----------------------|--------------------|
@@ -150,7 +150,7 @@ registry! {
 impl Eos {
     /// Pressure, sound speed and whether the sound speed was floored.
     ///
-    /// Returns `(p, c, clamped)` with `c = sqrt(max(c^2, c2_floor))` (REFERENCE.md 1:
+    /// Returns `(p, c, clamped)` with `c = sqrt(max(c^2, c2_floor))` (docs/eos.md:
     /// floor c^2 instead of taking the root of a negative) and `clamped = true` when
     /// the floor was used, i.e. when `c^2 < c2_floor` or `c^2` is NaN (a NaN `c^2`
     /// gives `c = sqrt(c2_floor)`). Note that [`Inert`] has c^2 = 0 exactly, so it

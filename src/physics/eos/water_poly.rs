@@ -9,7 +9,7 @@ use crate::physics::eos::EquationOfState;
 /// - expansion, mu <= 0, eq. (8):  p = a1 mu + (b0 + b1 mu) rho0 e
 ///
 /// The paper prints the mu^2 energy coefficient of (7) as b1; it is kept as its own
-/// coefficient `b2`, defaulting to b1 = 1.3937 (REFERENCE.md 1). Valid for mu < 0.8.
+/// coefficient `b2`, defaulting to b1 = 1.3937 (docs/eos.md). Valid for mu < 0.8.
 /// Both p and c^2 are continuous at mu = 0. The expansion branch goes negative in
 /// tension (no cavitation cut-off here; that belongs to the material model).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]

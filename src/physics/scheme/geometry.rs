@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Symmetry of a 1D problem (REFERENCE.md section 3).
+/// Symmetry of a 1D problem (docs/equations.md).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Geometry {
@@ -36,7 +36,7 @@ impl Geometry {
     }
 }
 
-/// Quasi-1D cylindrical/spherical symmetry with the planar SPH operators (REFERENCE.md 3).
+/// Quasi-1D cylindrical/spherical symmetry with the planar SPH operators (docs/equations.md).
 ///
 /// Particles keep their planar (1D) mass `m = rho0 dr0`. The SPH sums use the planar
 /// density `rho* = rho g` with `g = (r/r0)^n`, while `rho` is the true density, so that

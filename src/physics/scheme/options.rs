@@ -13,7 +13,7 @@ pub enum DensityMode {
     /// Integrate the continuity equation, eq. (17a) (default; keeps interfaces sharp).
     Continuity,
     /// Summation density, eq. (9) with f = rho, over neighbours of the same material only
-    /// (summing over all materials smears 1000:1 interfaces; REFERENCE.md section 7).
+    /// (summing over all materials smears 1000:1 interfaces; docs/pitfalls.md).
     Summation,
     /// Number-density summation over all neighbours, `rho_i = m_i sum_j W_ij` (Hu & Adams
     /// 2006, J. Comput. Phys. 213; Ott & Schnetter 2003): the kernel sum counts particles,
@@ -82,7 +82,7 @@ pub enum ContinuityForm {
     /// sum_{j other} (m_j/rho_j) v_ij . grad_i W_ij`. Within a material the rate does not
     /// depend on the neighbours' densities (the volume form's feedback lets a strongly
     /// expanding products core run to zero density); across an interface an air particle
-    /// beside TNT no longer receives a rate 1630 times too big (REFERENCE.md section 7).
+    /// beside TNT no longer receives a rate 1630 times too big (docs/pitfalls.md).
     /// Known weakness: a products particle isolated among rarefied air takes its volume
     /// change from the air's (large) particle volumes and can be over-compressed (measured
     /// on a 40 x 40 chamber: 5.5 x the TNT density); taking the paper's form for the denser

@@ -253,7 +253,7 @@ fn rates_of<const D: usize>(
     // relative rate of the planar density, for the smoothing length (eq. 21)
     acc.dln_rho_planar = acc.drho / rhoi;
     if let Some(g) = geo {
-        // geometric source terms (REFERENCE.md section 3), see GeoFactors
+        // geometric source terms (docs/equations.md), see GeoFactors
         let r = xi[0];
         let vr_over_r = if r > 0.0 { vi[0] / r } else { 0.0 };
         for k in 0..D {
