@@ -30,8 +30,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::engine::step_control;
 
-/// The stepping parameters, defined with the step control.
-pub use crate::engine::step_control::StepParams;
+use crate::engine::step_control::StepParams;
 
 /// Counters of the safeguards that changed the solution (reported in the summary).
 #[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq)]

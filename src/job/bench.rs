@@ -1,9 +1,10 @@
 //! Throughput measurement on 2D lattices, shared by `blastsph bench` and `cargo bench`.
 
 use crate::engine::boundary::{FaceKind, Plane};
-use crate::engine::integrate::{Simulation, StepParams};
+use crate::engine::integrate::Simulation;
 use crate::engine::neighbors::Grid;
 use crate::engine::particles::{Particles, Seed};
+use crate::engine::step_control::StepParams;
 use crate::physics::material;
 use std::time::Instant;
 

@@ -18,7 +18,7 @@ use crate::setup::schema::Case;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-pub use crate::measure::gauges::GaugeTrace;
+use crate::measure::gauges::GaugeTrace;
 
 /// How to run.
 #[derive(Debug, Clone)]

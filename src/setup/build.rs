@@ -4,8 +4,9 @@
 //! simulation, the snapshot times and the gauges.
 
 use crate::engine::boundary::Plane;
-use crate::engine::integrate::{Simulation, StepParams};
+use crate::engine::integrate::Simulation;
 use crate::engine::particles::{Particles, Seed};
+use crate::engine::step_control::StepParams;
 use crate::physics::detonation::{self, Detonation};
 use crate::physics::kernel;
 use crate::physics::material::Material;

@@ -20,9 +20,10 @@
 //!   boundary planes, simulation, snapshot times, gauges);
 //! * [`error`]: [`error::CaseError`], naming the file, line and key.
 //!
-//! Dependencies between the files run one way: `chamber` uses `schema` and `layout`;
+//! Dependencies between the files run one way: `chamber` uses `schema` (which defines
+//! the `[chamber]` table, [`schema::ChamberSpec`], and uses no other setup file) and `layout`;
 //! `validate` calls the chamber's check and generator; nothing in `chamber` uses
-//! `validate` or `build`. (`schema` names the chamber's table type, [`chamber::ChamberSpec`].)
+//! `validate` or `build`.
 //!
 //! May use: physics, engine and [`crate::vector`]; from measure only the tables the case
 //! file holds (`[equilibrium]`, `[reference]`). Never output, job or the command line.

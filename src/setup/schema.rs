@@ -1,7 +1,8 @@
 //! The case schema: the serde structs of a case file, one per table (`[domain]`, `[time]`,
 //! `[particles]`, `[[regions]]` with their shape and layout, `[blast]`, `[[gauges]]`), and
 //! the face names of the domain. The tables owned by other parts are named from there
-//! (`[scheme]`, `[smoothing]`, `[refine]`, `[equilibrium]`, `[reference]`, `[chamber]`).
+//! (`[scheme]`, `[smoothing]`, `[refine]`, `[equilibrium]`, `[reference]`); the
+//! `[chamber]` table is defined here and expanded by [`crate::setup::chamber`].
 //! See the README for the format; the built-in cases in `cases/` are examples.
 
 use crate::engine::boundary::FaceKind;
@@ -46,7 +47,7 @@ pub struct Case {
     /// The paper's confined chamber (sections 6-7): generates the domain, the regions and,
     /// unless `gauges` are given, the paper's four gauges. See [`crate::setup::chamber`].
     #[serde(default)]
-    pub chamber: Option<crate::setup::chamber::ChamberSpec>,
+    pub chamber: Option<ChamberSpec>,
     /// Detection of the settled (equilibrium) state of a closed chamber.
     #[serde(default)]
     pub equilibrium: Option<crate::measure::equilibrium::Settling>,
@@ -240,5 +241,87 @@ pub(crate) fn face_axis(face: &str, d: usize) -> Option<(usize, bool)> {
         "min" => Some((axis, false)),
         "max" => Some((axis, true)),
         _ => None,
+    }
+}
+
+/// The chamber parameters. Lengths in m; the layer thicknesses in units of `charge`, as in
+/// the paper's figures.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ChamberSpec {
+    /// Quarter-chamber side L, m: the chamber is 2L x 2L with walls at x = L and y = L
+    /// (docs/chamber.md: L = 0.5 m by default; the paper does not give it).
+    pub half_side: f64,
+    /// Half-thickness a of the square charge, m (paper: 0.025, a 0.05 m square).
+    pub charge: f64,
+    /// Air gap between the charge and the water, in units of `charge` (paper: 0 or 1).
+    pub gap: f64,
+    /// Water shield thickness, in units of `charge` (paper: 0.4-1.8; 0 = no water).
+    pub water: f64,
+    /// Cells per axis of the quarter (paper: 100).
+    pub cells: usize,
+    /// Growth factor of the cell width per cell away from the origin (paper: 1.01).
+    pub factor: f64,
+    /// Explosive material.
+    pub explosive: String,
+    /// Shield material (`water` = polynomial EOS of eqs. (7)-(8), `water_mg` = eq. (6)).
+    pub shield: String,
+    /// Surrounding gas.
+    pub gas: String,
+    /// Initiation: programmed burn from the origin (default) or instantaneous.
+    pub initiation: Initiation,
+    /// Boundary at x = L and y = L: `wall` (type-I repulsion plus mirrors, default),
+    /// `symmetry` (mirrors only: a frictionless rigid wall) or `no_slip`.
+    pub walls: FaceKind,
+    /// Length of the incident-shock window at each gauge, s: the gauge's peak pressure is
+    /// the largest pressure within this time after the shock's arrival (see
+    /// `measure::gauges::GaugeTrace::incident`), so that later reflections and products
+    /// or water passing the gauge are not taken for the blast wave. 0.1 ms: shorter than the time for the
+    /// reflection from the nearest wall to come back to any of the paper's gauges.
+    pub peak_window: f64,
+    /// Beyond the paper: each charge cell split into `charge_refine` x `charge_refine`
+    /// particles (a progression with `first_cell / k` and `factor^(1/k)`, ending on the
+    /// charge surface), so that a products particle is not ~1330 times heavier than the
+    /// air particles it expands among (1 = the paper's layout).
+    pub charge_refine: usize,
+    /// Whether the gauges read the detonation products as well as the chamber gas for the
+    /// peaks and arrivals (default false: the chamber gas only, and a gauge covered by
+    /// products reads nothing, NaN; the settling test reads the gas mixture either way,
+    /// `equilibrium.reads`). With the paper's masses and the default
+    /// hybrid density a few heavy products particles stay compressed at kbar pressures, and
+    /// a gauge they pass would read them, not the gas. With `scheme.density =
+    /// "gas_number"` the products expand and fill the region around the axis, and `true`
+    /// reads them.
+    pub gauge_products: bool,
+}
+
+/// How the charge is initiated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Initiation {
+    /// Programmed burn from the centre of the charge (the origin).
+    Programmed,
+    /// The whole charge burns at t = 0.
+    Instantaneous,
+}
+
+impl Default for ChamberSpec {
+    fn default() -> Self {
+        ChamberSpec {
+            half_side: 0.5,
+            charge: 0.025,
+            gap: 0.0,
+            water: 0.0,
+            cells: 100,
+            factor: 1.01,
+            explosive: "tnt".into(),
+            shield: "water".into(),
+            gas: "air".into(),
+            initiation: Initiation::Programmed,
+            walls: FaceKind::Wall,
+            peak_window: 1.0e-4,
+            charge_refine: 1,
+            gauge_products: false,
+        }
     }
 }

@@ -105,7 +105,7 @@ fn refined_charge_keeps_its_mass() {
     let n_tnt = (0..b.sim.particles.n_real)
         .filter(|&i| b.sim.particles.mat[i] as usize == tnt)
         .count();
-    let n_cells = crate::setup::chamber::ChamberSpec::default()
+    let n_cells = crate::setup::schema::ChamberSpec::default()
         .edges()
         .iter()
         .filter(|&&x| x > 0.0 && x <= 0.025 + 1e-12)
