@@ -10,7 +10,8 @@
 //!   refinement and the one time loop ([`engine::integrate::Simulation`]);
 //! * [`setup`]: case files, validation, layouts, the chamber generator;
 //! * [`exact`]: exact and similarity solutions (Riemann, Sedov, Taylor wave), a leaf;
-//! * [`measure`]: equilibrium test and comparison with references;
+//! * [`measure`]: gauges, the equilibrium test, comparison with references and the typed
+//!   run summary;
 //! * [`output`]: files, ParaView, plots;
 //! * [`job`]: a run, sweeps, the paper's reproduction, benchmarks.
 //!

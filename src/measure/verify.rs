@@ -1,5 +1,7 @@
-//! Comparison of a run with an exact solution named in the case's `[reference]` table:
-//! the exact Riemann solution (shock tubes) or the Sedov-Taylor similarity solution.
+//! Comparison of a run with the reference named in the case's `[reference]` table: the
+//! exact Riemann solution (shock tubes), the Sedov-Taylor similarity solution, the Taylor
+//! wave behind a planar CJ detonation (TNT slab) or Cole's empirical law for the peak
+//! pressure of an underwater explosion (docs/verification.md).
 
 use crate::engine::particles::Particles;
 use crate::exact::riemann::{Primitive, RiemannProblem};

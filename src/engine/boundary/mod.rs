@@ -2,9 +2,9 @@
 //!
 //! A mirror plane places, for every particle within `reach` of it, a ghost (the type-II
 //! virtual particle of the paper, section 4.5; Libersky & Petschek 1993) at the mirror
-//! position with the same mass, density, energy, pressure and smoothing length. Planes are
-//! processed in turn over real particles *and the ghosts of earlier planes*, so corners get
-//! the mirror of the mirror. Each [`FaceKind`] carries its rules together: the velocity of
+//! position with the same mass, density, energy, pressure, sound speed and smoothing
+//! length. Planes are processed in turn over real particles *and the ghosts of earlier
+//! planes*, so corners get the mirror of the mirror. Each [`FaceKind`] carries its rules together: the velocity of
 //! its ghosts ([`FaceKind::ghost_velocity`]), its force and the step limit of that force
 //! ([`FaceKind::repels`], [`WallRepulsion`] in `wall.rs`) and what happens to a particle
 //! found beyond it ([`FaceKind::on_crossing`]). Three velocity rules:
