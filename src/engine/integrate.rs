@@ -228,10 +228,11 @@ impl<const D: usize> Simulation<D> {
         let floor = self.stepping.c2_floor;
         let mut clamped = 0u64;
         let mut clipped = 0u64;
+        let solid_c = self.scheme.kind == scheme::SchemeKind::Riemann;
         for i in 0..p.n_fixed_end {
             let mat = &self.materials[p.mat[i] as usize];
             if let Some((pr, c)) =
-                detonation::burn_state(self.scheme.unburnt, mat, p, i, self.t, floor)
+                detonation::burn_state(self.scheme.unburnt, mat, p, i, self.t, floor, solid_c)
             {
                 p.p[i] = pr;
                 p.c[i] = c;

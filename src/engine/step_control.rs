@@ -60,7 +60,7 @@ pub fn stable_dt_limiter<const D: usize>(
     wall: (f64, usize),
 ) -> (f64, usize, &'static str) {
     let xi = stepping.courant;
-    let (a, b) = (scheme.alpha, scheme.beta);
+    let (a, b) = scheme.signal_coefficients();
     let mut best = (f64::INFINITY, 0usize, "none");
     let mut take = |dt: f64, i: usize, why: &'static str| {
         if dt < best.0 {

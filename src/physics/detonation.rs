@@ -47,6 +47,10 @@ pub enum UnburntModel {
 /// - the other models, unburnt particles: inert (p = 0, c = 0), or with
 ///   [`UnburntModel::Compressible`] and compressed above `rho0` the EOS pressure above the
 ///   reference state, `max(0, p(rho, e) - p(rho0, E0))`.
+///
+/// With `solid_c` an unburnt particle keeps the sound speed of its EOS instead of 0 (the
+/// Riemann scheme needs its acoustic impedance `rho c`: an explosive is a stiff solid
+/// before it burns, not a vacuum that its neighbours would fall into).
 #[inline]
 pub fn burn_state<const D: usize>(
     model: UnburntModel,
@@ -55,6 +59,7 @@ pub fn burn_state<const D: usize>(
     i: usize,
     t: f64,
     c2_floor: f64,
+    solid_c: bool,
 ) -> Option<(f64, f64)> {
     if model == UnburntModel::Ramp && p.t_burn[i].is_finite() {
         let f = match (mat.explosive, mat.rho0) {
@@ -63,7 +68,7 @@ pub fn burn_state<const D: usize>(
             _ => 1.0,
         };
         let (pe, c, _) = mat.eos.state(p.rho[i], p.e[i], c2_floor);
-        return Some((f * pe, if f > 0.0 { c } else { 0.0 }));
+        return Some((f * pe, if f > 0.0 || solid_c { c } else { 0.0 }));
     }
     if unburnt(p, i, t) {
         return Some(match (model, mat.rho0, mat.explosive) {
@@ -72,6 +77,7 @@ pub fn burn_state<const D: usize>(
                 let (pe, c, _) = mat.eos.state(p.rho[i], p.e[i], c2_floor);
                 ((pe - pref).max(0.0), c)
             }
+            _ if solid_c => (0.0, mat.eos.state(p.rho[i], p.e[i], c2_floor).1),
             _ => (0.0, 0.0),
         });
     }

@@ -36,6 +36,7 @@ mod density;
 mod geometry;
 mod options;
 pub mod rates;
+pub mod riemann;
 #[cfg(test)]
 mod tests;
 
@@ -47,7 +48,8 @@ pub use density::{
 };
 pub use geometry::{GeoFactors, Geometry};
 pub use options::{
-    pair_grad, pair_w, ContinuityForm, DensityMode, EnergyForm, MomentumForm, PairKernel,
+    pair_grad, pair_w, ContinuityForm, DensityMode, EnergyForm, Limiter, MomentumForm, PairKernel,
+    SchemeKind,
 };
 pub use rates::{artificial_viscosity, compute_rates, Rates};
 
@@ -59,6 +61,13 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SchemeParams {
+    /// The pair interaction: the paper's (artificial viscosity) or the Riemann solver's.
+    pub kind: SchemeKind,
+    /// Riemann scheme: the limiter of the reconstruction of `p` and `u` along each pair.
+    pub limiter: Limiter,
+    /// Riemann scheme: slope `s` of the shock impedance `rho (c + s max(0, u_L - u_R))`
+    /// (Dukowicz 1985; `(gamma + 1)/2` = 1.2 for air, about 1.9 for water's Hugoniot).
+    pub shock_slope: f64,
     /// `alpha_Pi` of eq. (14).
     pub alpha: f64,
     /// `beta_Pi` of eq. (14).
@@ -110,6 +119,16 @@ impl SchemeParams {
         let err = |key: &'static str, message: String| Err(SchemeError { key, message });
         if !(self.alpha >= 0.0 && self.beta >= 0.0 && self.eta > 0.0) {
             return err("scheme", "expected alpha >= 0, beta >= 0, eta > 0".into());
+        }
+        if !(self.shock_slope >= 0.0 && self.shock_slope.is_finite()) {
+            return err("scheme.shock_slope", "expected a finite number >= 0".into());
+        }
+        if self.kind == SchemeKind::Riemann && self.density != DensityMode::Continuity {
+            return err(
+                "scheme.density",
+                "kind = \"riemann\" integrates the continuity density: density = \"continuity\""
+                    .into(),
+            );
         }
         if geometry != Geometry::Planar {
             if self.density != DensityMode::Continuity {
@@ -164,6 +183,9 @@ impl SchemeParams {
 impl Default for SchemeParams {
     fn default() -> Self {
         SchemeParams {
+            kind: SchemeKind::Paper,
+            limiter: Limiter::VanLeer,
+            shock_slope: 1.5,
             alpha: 1.0,
             beta: 1.0,
             eta: 0.1,
@@ -209,6 +231,19 @@ impl SchemeParams {
         scratch: &mut Vec<f64>,
         out: &mut Vec<Rates<D>>,
     ) {
-        rates::compute_rates(p, nl, self, geo, scratch, out)
+        match self.kind {
+            SchemeKind::Paper => rates::compute_rates(p, nl, self, geo, scratch, out),
+            SchemeKind::Riemann => riemann::compute_rates(p, nl, self, geo, scratch, out),
+        }
+    }
+
+    /// The coefficients `(alpha, beta)` of the signal speed in the CFL condition (19):
+    /// the viscosity's for the paper's scheme; for the Riemann scheme no linear term and
+    /// the shock impedance's slope (at least 1) for the approach speed of a pair.
+    pub fn signal_coefficients(&self) -> (f64, f64) {
+        match self.kind {
+            SchemeKind::Paper => (self.alpha, self.beta),
+            SchemeKind::Riemann => (0.0, self.shock_slope.max(1.0)),
+        }
     }
 }

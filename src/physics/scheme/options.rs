@@ -6,6 +6,32 @@
 use crate::physics::kernel;
 use serde::{Deserialize, Serialize};
 
+/// Which pair interaction the scheme uses (docs/multimaterial.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SchemeKind {
+    /// The paper's scheme, section 4: eq. (17) with Monaghan's artificial viscosity,
+    /// eqs. (14)-(16), in the forms chosen by the other options.
+    #[default]
+    Paper,
+    /// Pairs exchange momentum and energy through the interface state of an acoustic
+    /// Riemann solver with a limited reconstruction (`super::riemann`); continuity density.
+    Riemann,
+}
+
+/// Slope limiter of the Riemann scheme's reconstruction (Toro 2009, section 13.8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Limiter {
+    /// No reconstruction: first order, the solver's full dissipation on every pair.
+    None,
+    /// Minmod: the smaller slope of the two when they agree in sign, else zero.
+    Minmod,
+    /// Van Leer: the harmonic mean of the two slopes when they agree in sign, else zero.
+    #[default]
+    VanLeer,
+}
+
 /// How the density is obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

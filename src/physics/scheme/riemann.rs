@@ -1,0 +1,473 @@
+//! The Riemann-solver pair interaction (`kind = "riemann"`), for strong shocks across
+//! large density ratios with any equation of state (docs/multimaterial.md).
+//!
+//! Each pair `i, j` exchanges momentum and energy through an interface state `(p*, u*)`
+//! on the pair's axis `e_ij = (x_j - x_i)/r`, from the acoustic (linearised) Riemann
+//! solver with shock impedances (Parshikov & Medin 2002, J. Comput. Phys. 180; Dukowicz
+//! 1985, J. Comput. Phys. 61, for the impedance `Z = rho (c + s max(0, u_L - u_R))`):
+//!
+//! `p* = (Z_R p_L + Z_L p_R + Z_L Z_R (u_L - u_R)) / (Z_L + Z_R)`,
+//! `u* = (Z_L u_L + Z_R u_R + p_L - p_R) / (Z_L + Z_R)`,
+//!
+//! where `(p, u)_L` and `(p, u)_R` are the pressure and axial velocity reconstructed from
+//! `i` and from `j` to the pair's midpoint with limited slopes (a MUSCL-type
+//! reconstruction along the pair, as in Inutsuka 2002's second-order Godunov SPH): in
+//! smooth flow the two agree and the pair exchanges no dissipation; at a shock the limiter
+//! takes the slopes to zero and the solver's upwind dissipation acts. The impedances are
+//! the particles' own (`rho_i c_i`, `rho_j c_j`), so at a 1000:1 contact `p*` and `u*` are
+//! those of the interface, not of an average of the two sides.
+//!
+//! The equations (Parshikov & Medin 2002, eqs. 19-21, in the notation of docs/equations.md):
+//!
+//! `Drho_i/Dt = 2 rho_i sum_j (m_j/rho_j) (v_i - v*_ij) . grad_i W_ij`,
+//! `Dv_i/Dt = -2 sum_j m_j p*_ij / (rho_i rho_j) grad_i W_ij`,
+//! `De_i/Dt = 2 sum_j m_j p*_ij / (rho_i rho_j) (v_i - v*_ij) . grad_i W_ij`,
+//!
+//! with `v*_ij` the interface velocity (only its axial component `u*` enters, since
+//! `grad_i W_ij` lies on the axis). Since `p*_ij` and `v*_ij` are the same for `i, j` and
+//! `j, i`, the sum of `m_i (v_i . Dv_i/Dt + De_i/Dt)` over all particles is
+//! `-2 sum_ij m_i m_j p* / (rho_i rho_j) v* . grad_i W_ij = 0`: total energy and momentum
+//! are conserved pair by pair. With `p* = (p_i + p_j)/2`, `u* = (u_i + u_j)/2` the equations
+//! are the volume continuity, the symmetric momentum and an own-volume energy equation:
+//! the density rate of each particle is the partner of its pressure work, so the pressure
+//! work of `i` is `p*/rho_i^2` times its own continuity rate, pair by pair.
+//!
+//! The density is integrated per particle (continuity), so a material interface stays
+//! sharp; the volume weights `m_j/rho_j` make a contact of 1000:1 density at one pressure
+//! an equilibrium on any lattice of equal spacing.
+
+use super::{pair_grad, GeoFactors, Limiter, Rates, SchemeParams};
+use crate::engine::neighbors::NeighbourList;
+use crate::engine::particles::Particles;
+use crate::vector::dot;
+use rayon::prelude::*;
+
+/// The slope limiter of the reconstruction: `a` is the particle's own gradient projected
+/// on the pair's separation, `b` the difference between the pair's values.
+#[inline(always)]
+pub fn limit(a: f64, b: f64, limiter: Limiter) -> f64 {
+    match limiter {
+        Limiter::None => 0.0,
+        Limiter::Minmod => {
+            if a * b <= 0.0 {
+                0.0
+            } else if a.abs() < b.abs() {
+                a
+            } else {
+                b
+            }
+        }
+        Limiter::VanLeer => {
+            if a * b <= 0.0 {
+                0.0
+            } else {
+                2.0 * a * b / (a + b)
+            }
+        }
+    }
+}
+
+/// The acoustic interface state `(p*, u*)` of a left state `(p_l, u_l, z_l)` and a right
+/// state `(p_r, u_r, z_r)`, with `z = rho c` the acoustic impedances (Pa s/m): the
+/// linearised Riemann solution (Toro 2009, section 9.3; Parshikov & Medin 2002, eq. 12),
+/// each impedance raised to the shock impedance `rho (c + s du)` in compression
+/// (`du = u_l - u_r > 0`; Dukowicz 1985). Returns `(p*, u*)`.
+#[inline(always)]
+pub fn acoustic_star(
+    p_l: f64,
+    u_l: f64,
+    rc_l: (f64, f64),
+    p_r: f64,
+    u_r: f64,
+    rc_r: (f64, f64),
+    slope: f64,
+) -> (f64, f64) {
+    let du = u_l - u_r;
+    let w = slope * du.max(0.0);
+    let z_l = rc_l.0 * (rc_l.1 + w);
+    let z_r = rc_r.0 * (rc_r.1 + w);
+    let zs = z_l + z_r;
+    if !(zs > 0.0) {
+        // two particles without sound speed (inert, unreacted): no interaction beyond the mean
+        return (0.5 * (p_l + p_r), 0.5 * (u_l + u_r));
+    }
+    let p = (z_r * p_l + z_l * p_r + z_l * z_r * du) / zs;
+    let u = (z_l * u_l + z_r * u_r + p_l - p_r) / zs;
+    (p, u)
+}
+
+/// Per-particle gradients for the reconstruction, packed in `out` as `D` components of
+/// `grad p` followed by the `D x D` matrix `dv_a/dx_k` (row `a`), for every particle of
+/// the store (zero for fixed particles and ghosts). The SPH gradient
+/// `grad f_i = sum_j (m_j/rho_j) (f_j - f_i) grad_i W_ij` (eq. (11) of the paper with the
+/// difference form, exact for constant `f`), with planar densities in quasi-1D geometry.
+pub fn gradients<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    prm: &SchemeParams,
+    geo: Option<&GeoFactors>,
+    out: &mut Vec<f64>,
+) {
+    let stride = D + D * D;
+    out.clear();
+    out.resize(p.len() * stride, 0.0);
+    if prm.limiter == Limiter::None {
+        return;
+    }
+    out[..p.n_real * stride]
+        .par_chunks_mut(stride)
+        .with_min_len(128)
+        .enumerate()
+        .for_each(|(i, g)| {
+            let xi = p.x[i];
+            let ihi = 1.0 / p.h[i];
+            for &j in nl.of(i) {
+                let j = j as usize;
+                let mut dx = [0.0; D];
+                let mut r2 = 0.0;
+                for k in 0..D {
+                    dx[k] = xi[k] - p.x[j][k];
+                    r2 += dx[k] * dx[k];
+                }
+                let r = r2.sqrt();
+                let gw = pair_grad::<D>(r, ihi, p.h[i], p.h[j], prm.pair_kernel);
+                let rhoj = p.rho[j] * geo.map_or(1.0, |f| f.g[j]);
+                let w = p.m[j] / rhoj * gw; // grad_i W_ij = dx * gw
+                let dp = p.p[j] - p.p[i];
+                for k in 0..D {
+                    g[k] += w * dp * dx[k];
+                }
+                for a in 0..D {
+                    let dv = p.v[j][a] - p.v[i][a];
+                    for k in 0..D {
+                        g[D + a * D + k] += w * dv * dx[k];
+                    }
+                }
+            }
+        });
+}
+
+/// Computes the rates of every real particle with the Riemann pair interaction.
+pub fn compute_rates<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    prm: &SchemeParams,
+    geo: Option<&GeoFactors>,
+    scratch: &mut Vec<f64>,
+    out: &mut Vec<Rates<D>>,
+) {
+    gradients(p, nl, prm, geo, scratch);
+    let grads: &[f64] = scratch;
+    out.resize(p.n_real, Rates::default());
+    out.par_iter_mut()
+        .with_min_len(128)
+        .enumerate()
+        .for_each(|(i, r)| {
+            *r = rates_of(i, p, nl, prm, geo, grads);
+        });
+}
+
+/// The change of `p` and of the axial velocity `u = v . e` from particle `k` over the
+/// separation `d` (its gradients projected), for the reconstruction.
+#[inline(always)]
+fn projected<const D: usize>(grads: &[f64], k: usize, d: &[f64; D], e: &[f64; D]) -> (f64, f64) {
+    let s = D + D * D;
+    let g = &grads[k * s..(k + 1) * s];
+    let mut dp = 0.0;
+    let mut du = 0.0;
+    for a in 0..D {
+        dp += g[a] * d[a];
+        let mut row = 0.0;
+        for b in 0..D {
+            row += g[D + a * D + b] * d[b];
+        }
+        du += e[a] * row;
+    }
+    (dp, du)
+}
+
+#[inline(always)]
+fn rates_of<const D: usize>(
+    i: usize,
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    prm: &SchemeParams,
+    geo: Option<&GeoFactors>,
+    grads: &[f64],
+) -> Rates<D> {
+    let xi = p.x[i];
+    let vi = p.v[i];
+    let hi = p.h[i];
+    let ihi = 1.0 / hi;
+    let gi = geo.map_or(1.0, |g| g.g[i]);
+    let rhoi = p.rho[i] * gi; // planar density (= rho unless quasi-1D geometry)
+    let rci = (p.rho[i], p.c[i]);
+    let pi = p.p[i];
+    let gas_i = prm.is_gas(p.mat[i]);
+    let mut acc = Rates::<D>::default();
+    let mut sum_rho = 0.0; // sum_j (m_j/rho_j) 2 (u_i - u*) |grad W|
+    let mut sum_div = 0.0; // sum_j (m_j/rho_j) (u_i - u_j) |grad W|
+    let mut de = 0.0;
+    let mut vrel2 = 0.0;
+    for &j in nl.of(i) {
+        let j = j as usize;
+        let mut d = [0.0; D]; // x_j - x_i
+        let mut r2 = 0.0;
+        for k in 0..D {
+            d[k] = p.x[j][k] - xi[k];
+            r2 += d[k] * d[k];
+        }
+        if r2 == 0.0 {
+            continue;
+        }
+        let r = r2.sqrt();
+        let mut e = [0.0; D];
+        for k in 0..D {
+            e[k] = d[k] / r;
+        }
+        // grad_i W_ij = (x_i - x_j) g = |dW/dr| e, with |dW/dr| = -r g
+        let gw = -r * pair_grad::<D>(r, ihi, hi, p.h[j], prm.pair_kernel);
+        let vj = &p.v[j];
+        let ui = dot(&vi, &e);
+        let uj = dot(vj, &e);
+        let pj = p.p[j];
+        // limited reconstruction to the midpoint
+        let (dpi, dui) = projected(grads, i, &d, &e);
+        let (dpj, duj) = projected(grads, j, &d, &e);
+        let (dp_c, du_c) = (pj - pi, uj - ui);
+        let p_l = pi + 0.5 * limit(dpi, dp_c, prm.limiter);
+        let u_l = ui + 0.5 * limit(dui, du_c, prm.limiter);
+        let p_r = pj - 0.5 * limit(dpj, dp_c, prm.limiter);
+        let u_r = uj - 0.5 * limit(duj, du_c, prm.limiter);
+        let (mut ps, us) =
+            acoustic_star(p_l, u_l, rci, p_r, u_r, (p.rho[j], p.c[j]), prm.shock_slope);
+        // a gas cannot take tension: between gases the interface pressure of an opening
+        // pair stays >= 0; otherwise >= the lower of the two pressures if that is negative
+        // (a liquid under tension, docs/multimaterial.md)
+        let floor = if gas_i && prm.is_gas(p.mat[j]) {
+            0.0
+        } else {
+            pi.min(pj).min(0.0)
+        };
+        ps = ps.max(floor);
+        let rhoj = p.rho[j] * geo.map_or(1.0, |g| g.g[j]);
+        let mj = p.m[j];
+        let f = 2.0 * mj * ps / (rhoi * rhoj) * gw;
+        for k in 0..D {
+            acc.dv[k] -= f * e[k];
+        }
+        let vol = mj / rhoj * gw;
+        de += f * (ui - us);
+        sum_rho += 2.0 * vol * (ui - us);
+        sum_div += vol * (ui - uj);
+        let approach = ui - uj;
+        if approach > acc.mu_max {
+            acc.mu_max = approach;
+        }
+        let mut v2 = 0.0;
+        for k in 0..D {
+            let w = vi[k] - vj[k];
+            v2 += w * w;
+        }
+        if v2 > vrel2 {
+            vrel2 = v2;
+        }
+        acc.pairs += 1;
+    }
+    acc.de = de;
+    acc.v_rel_max = vrel2.sqrt();
+    acc.divv = -sum_div;
+    acc.drho = rhoi * sum_rho;
+    acc.dln_rho_planar = sum_rho;
+    if let Some(g) = geo {
+        // geometric source terms (docs/equations.md), as in the standard scheme
+        let r = xi[0];
+        let vr_over_r = if r > 0.0 { vi[0] / r } else { 0.0 };
+        for k in 0..D {
+            acc.dv[k] *= gi;
+        }
+        acc.de = gi * acc.de - g.n * p.p[i] / p.rho[i] * vr_over_r;
+        acc.drho = acc.drho / gi - g.n * p.rho[i] * vr_over_r;
+        acc.divv += g.n * vr_over_r;
+    }
+    acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::neighbors::Grid;
+    use crate::engine::particles::Seed;
+    use crate::exact::riemann::{Primitive, RiemannProblem};
+
+    /// The acoustic state of two equal states is that state; swapping the sides mirrors it;
+    /// for a weak wave it is the exact Riemann solution to second order in the amplitude.
+    #[test]
+    fn acoustic_star_is_the_linearised_riemann_solution() {
+        let (p, u) = acoustic_star(2e5, 3.0, (1.2, 400.0), 2e5, 3.0, (1.2, 400.0), 1.5);
+        assert!((p - 2e5).abs() < 1e-9 && (u - 3.0).abs() < 1e-12);
+        let l = (1e9, 10.0, (1000.0, 1500.0));
+        let r = (1e5, -5.0, (1.0, 374.0));
+        let (p1, u1) = acoustic_star(l.0, l.1, l.2, r.0, r.1, r.2, 1.2);
+        let (p2, u2) = acoustic_star(r.0, -r.1, r.2, l.0, -l.1, l.2, 1.2);
+        assert!((p1 - p2).abs() < 1e-9 * p1.abs() && (u1 + u2).abs() < 1e-9 * u1.abs());
+        // weak waves in an ideal gas (gamma 1.4): amplitude eps, error O(eps^2)
+        for eps in [1e-2, 1e-3] {
+            let (rl, pl, rr, pr) = (1.0, 1e5 * (1.0 + eps), 1.0 / (1.0 + eps), 1e5);
+            let (ul, ur) = (10.0 * eps, -20.0 * eps);
+            let c = |rho: f64, p: f64| (1.4 * p / rho).sqrt();
+            let exact =
+                RiemannProblem::new(Primitive::new(rl, ul, pl), Primitive::new(rr, ur, pr), 1.4)
+                    .solve()
+                    .unwrap();
+            // no shock impedance: the linearised solver itself
+            let (ps, us) = acoustic_star(pl, ul, (rl, c(rl, pl)), pr, ur, (rr, c(rr, pr)), 0.0);
+            let dp = (ps - exact.p_star()).abs() / (pl - pr);
+            let du = (us - exact.u_star()).abs() / c(1.0, 1e5);
+            assert!(
+                dp < 2.0 * eps && du < eps * eps,
+                "eps {eps}: dp {dp}, du {du}"
+            );
+        }
+    }
+
+    /// The limiters: zero at an extremum, the common slope where both agree, bounded by
+    /// twice the smaller one.
+    #[test]
+    fn limiters_are_tvd() {
+        for l in [Limiter::Minmod, Limiter::VanLeer] {
+            assert_eq!(limit(1.0, -2.0, l), 0.0);
+            assert!((limit(0.7, 0.7, l) - 0.7).abs() < 1e-15);
+            for (a, b) in [(1.0, 3.0), (-0.2, -5.0), (4.0, 0.5)] {
+                let s: f64 = limit(a, b, l);
+                assert!(s * a > 0.0 && s.abs() <= 2.0 * a.abs().min(b.abs()) + 1e-15);
+            }
+        }
+        assert_eq!(limit(1.0, 1.0, Limiter::None), 0.0);
+    }
+
+    fn random_particles(n: usize, seed: u64) -> Particles<3> {
+        let mut s = seed;
+        let mut rnd = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut seeds = Vec::new();
+        for _ in 0..n {
+            let heavy = rnd() < 0.3;
+            seeds.push(Seed::<3> {
+                x: [rnd(), rnd(), rnd()],
+                v: [rnd() - 0.5, rnd() - 0.5, rnd() - 0.5],
+                m: if heavy { 1000.0 } else { 1.0 } * (0.5 + rnd()),
+                rho: if heavy { 1000.0 } else { 1.0 } * (1.0 + rnd()),
+                e: 1.0 + rnd(),
+                h: 0.1 + 0.1 * rnd(),
+                mat: heavy as u16,
+                t_burn: f64::INFINITY,
+            });
+        }
+        let mut p = Particles::from_seeds(&seeds, &[]);
+        for i in 0..p.len() {
+            // the liquid (material 1) also under tension
+            p.p[i] = if p.mat[i] == 1 { rnd() - 0.3 } else { rnd() };
+            p.c[i] = 1.0 + rnd();
+        }
+        p
+    }
+
+    /// Total momentum and total energy rates vanish for a random two-material state of
+    /// 1000:1 masses and densities (interface state shared by both particles of a pair), with
+    /// every limiter and with the liquid under tension.
+    #[test]
+    fn pair_terms_conserve_momentum_and_energy() {
+        let p = random_particles(300, 777);
+        let hmax = p.h.iter().cloned().fold(0.0, f64::max);
+        let grid = Grid::build(&p.x, 2.0 * hmax);
+        let mut nl = NeighbourList::default();
+        nl.rebuild(&grid, &p.x, &p.h, p.n_real);
+        for limiter in [Limiter::None, Limiter::Minmod, Limiter::VanLeer] {
+            let prm = SchemeParams {
+                kind: super::super::SchemeKind::Riemann,
+                limiter,
+                gas_mask: 0b01,
+                ..Default::default()
+            };
+            let mut out = Vec::new();
+            compute_rates(&p, &nl, &prm, None, &mut Vec::new(), &mut out);
+            let mut tot = [0.0; 3];
+            let (mut scale, mut power, mut pscale) = (0.0, 0.0, 0.0);
+            for i in 0..p.n_real {
+                for k in 0..3 {
+                    tot[k] += p.m[i] * out[i].dv[k];
+                    scale += (p.m[i] * out[i].dv[k]).abs();
+                }
+                let w = p.m[i] * (dot(&p.v[i], &out[i].dv) + out[i].de);
+                power += w;
+                pscale += w.abs() + (p.m[i] * out[i].de).abs();
+            }
+            assert!(tot.iter().all(|t| t.abs() < 1e-12 * scale), "{tot:?}");
+            assert!(
+                power.abs() < 1e-12 * pscale,
+                "{limiter:?}: energy rate {power}"
+            );
+        }
+    }
+
+    /// A 1D lattice of equal spacing with a 1000:1 density jump at one pressure and at rest
+    /// is an equilibrium: no acceleration, no density or energy change anywhere.
+    #[test]
+    fn contact_of_1000_to_1_at_one_pressure_is_an_equilibrium() {
+        let dx = 0.01;
+        let mut seeds = Vec::new();
+        for i in 0..60 {
+            let heavy = i < 30;
+            let rho = if heavy { 1000.0 } else { 1.0 };
+            seeds.push(Seed::<1> {
+                x: [i as f64 * dx],
+                v: [2.0],
+                m: rho * dx,
+                rho,
+                e: 1.0,
+                h: 1.3 * dx,
+                mat: heavy as u16,
+                t_burn: f64::INFINITY,
+            });
+        }
+        let mut p = Particles::from_seeds(&seeds, &[]);
+        for i in 0..p.len() {
+            p.p[i] = 1e5;
+            p.c[i] = if p.mat[i] == 1 { 1500.0 } else { 374.0 };
+        }
+        let grid = Grid::build(&p.x, 2.6 * dx);
+        let mut nl = NeighbourList::default();
+        nl.rebuild(&grid, &p.x, &p.h, p.n_real);
+        let prm = SchemeParams {
+            kind: super::super::SchemeKind::Riemann,
+            gas_mask: 0b01,
+            ..Default::default()
+        };
+        let mut out = Vec::new();
+        compute_rates(&p, &nl, &prm, None, &mut Vec::new(), &mut out);
+        // away from the open ends of the lattice
+        for (i, r) in out.iter().enumerate().take(55).skip(5) {
+            let a_scale = 1e5 / (p.rho[i] * dx);
+            assert!(
+                r.dv[0].abs() < 1e-12 * a_scale,
+                "particle {i}: a = {}",
+                r.dv[0]
+            );
+            assert!(
+                r.drho.abs() < 1e-12 * p.rho[i] * 374.0 / dx,
+                "drho {}",
+                r.drho
+            );
+            assert!(
+                r.de.abs() < 1e-12 * 1e5 / p.rho[i] * 374.0 / dx,
+                "de {}",
+                r.de
+            );
+        }
+    }
+}
