@@ -98,7 +98,8 @@ pub fn acoustic_star(
 
 /// Per-particle gradients for the reconstruction, packed in `out` as `D` components of
 /// `grad p` followed by the `D x D` matrix `dv_a/dx_k` (row `a`), for every particle of
-/// the store (zero for fixed particles and ghosts). The SPH gradient
+/// the store (zero for fixed particles and ghosts), over the neighbours of the same
+/// material (a reconstruction never reaches across an interface). The SPH gradient
 /// `grad f_i = sum_j (m_j/rho_j) (f_j - f_i) grad_i W_ij` (eq. (11) of the paper with the
 /// difference form, exact for constant `f`), with planar densities in quasi-1D geometry.
 pub fn gradients<const D: usize>(
@@ -123,6 +124,9 @@ pub fn gradients<const D: usize>(
             let ihi = 1.0 / p.h[i];
             for &j in nl.of(i) {
                 let j = j as usize;
+                if p.mat[j] != p.mat[i] {
+                    continue;
+                }
                 let mut dx = [0.0; D];
                 let mut r2 = 0.0;
                 for k in 0..D {
@@ -204,6 +208,7 @@ fn rates_of<const D: usize>(
     let rci = (p.rho[i], p.c[i]);
     let pi = p.p[i];
     let gas_i = prm.is_gas(p.mat[i]);
+    let mati = p.mat[i];
     let mut acc = Rates::<D>::default();
     let mut sum_rho = 0.0; // sum_j (m_j/rho_j) 2 (u_i - u*) |grad W|
     let mut sum_div = 0.0; // sum_j (m_j/rho_j) (u_i - u_j) |grad W|
@@ -232,13 +237,26 @@ fn rates_of<const D: usize>(
         let uj = dot(vj, &e);
         let pj = p.p[j];
         // limited reconstruction to the midpoint
-        let (dpi, dui) = projected(grads, i, &d, &e);
-        let (dpj, duj) = projected(grads, j, &d, &e);
-        let (dp_c, du_c) = (pj - pi, uj - ui);
-        let p_l = pi + 0.5 * limit(dpi, dp_c, prm.limiter);
-        let u_l = ui + 0.5 * limit(dui, du_c, prm.limiter);
-        let p_r = pj - 0.5 * limit(dpj, dp_c, prm.limiter);
-        let u_r = uj - 0.5 * limit(duj, du_c, prm.limiter);
+        let (p_l, u_l, p_r, u_r) = if p.mat[j] == mati {
+            // the pair's difference `c` against each particle's difference on its far side
+            // (`2 g.d - c`, from its gradient g: the SPH analogue of MUSCL's one-sided
+            // differences, zero on the far side of a jump)
+            let (dpi, dui) = projected(grads, i, &d, &e);
+            let (dpj, duj) = projected(grads, j, &d, &e);
+            let (dp_c, du_c) = (pj - pi, uj - ui);
+            let lim = |g: f64, c: f64| limit(2.0 * g - c, c, prm.limiter);
+            (
+                pi + 0.5 * lim(dpi, dp_c),
+                ui + 0.5 * lim(dui, du_c),
+                pj - 0.5 * lim(dpj, dp_c),
+                uj - 0.5 * lim(duj, du_c),
+            )
+        } else {
+            // across a material interface first order: the light side's state decides p*
+            // (impedance weights), and a slope through the jump would hand it the heavy
+            // side's pressure
+            (pi, ui, pj, uj)
+        };
         let (mut ps, us) =
             acoustic_star(p_l, u_l, rci, p_r, u_r, (p.rho[j], p.c[j]), prm.shock_slope);
         // a gas cannot take tension: between gases the interface pressure of an opening
