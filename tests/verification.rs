@@ -29,19 +29,19 @@ fn run_1d(case: &str, set: &[&str]) -> blastsph::job::run::RunReport<1> {
 }
 
 fn sod() -> RiemannProblem {
-    RiemannProblem {
-        left: Primitive {
+    RiemannProblem::new(
+        Primitive {
             rho: 1.0,
             u: 0.0,
             p: 1.0,
         },
-        right: Primitive {
+        Primitive {
             rho: 0.125,
             u: 0.0,
             p: 0.1,
         },
-        gamma: 1.4,
-    }
+        1.4,
+    )
 }
 
 /// Sod tube against the exact Riemann solution: L1(rho) <= 0.01 over [0.05, 0.95] with
@@ -69,19 +69,19 @@ fn sod_matches_exact_riemann_solution_and_converges() {
 #[test]
 fn liu_book_shock_tube_matches_exact_solution() {
     let r = run_1d("sod-liu", &[]);
-    let prob = RiemannProblem {
-        left: Primitive {
+    let prob = RiemannProblem::new(
+        Primitive {
             rho: 1.0,
             u: 0.0,
             p: 1.0,
         },
-        right: Primitive {
+        Primitive {
             rho: 0.25,
             u: 0.0,
             p: 0.1795,
         },
-        gamma: 1.4,
-    };
+        1.4,
+    );
     let (l1, l1u, l1p) =
         verify::riemann_l1(&r.sim.particles, &prob, 0.0, r.sim.t, [-0.4, 0.4]).unwrap();
     println!("sod-liu: L1 rho {l1:.4}, u {l1u:.4}, p {l1p:.4}");

@@ -1,7 +1,8 @@
 //! Exact and similarity solutions used to verify the SPH blast code.
 //!
-//! * [`riemann`]: exact Riemann solver for the ideal-gas Euler equations
-//!   (Toro 2009, ch. 4), used for the Sod and Liu & Liu shock tubes.
+//! * [`riemann`]: exact Riemann solver for the Euler equations (Toro 2009, ch. 4), one
+//!   ideal gas or a stiffened gas (Saurel & Abgrall 1999) of its own on each side (water
+//!   against air); used for the Sod and Liu & Liu shock tubes.
 //! * [`sedov`]: Sedov-Taylor point-blast similarity solution in planar,
 //!   cylindrical and spherical geometry, integrated numerically from the
 //!   similarity ODEs.

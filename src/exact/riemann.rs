@@ -1,5 +1,7 @@
-//! Exact Riemann solver for the one-dimensional Euler equations of an ideal
-//! gas, `p = (gamma - 1) rho e`.
+//! Exact Riemann solver for the one-dimensional Euler equations with a
+//! stiffened gas on each side, `p = (gamma_K - 1) rho e - gamma_K p_inf_K`
+//! (Saurel & Abgrall 1999), which is the ideal gas `p = (gamma - 1) rho e`
+//! for `p_inf = 0`.
 //!
 //! The star-region pressure is the root of the pressure function of Toro
 //! (2009), *Riemann Solvers and Numerical Methods for Fluid Dynamics*, 3rd
@@ -8,13 +10,26 @@
 //! of a centred fan) is then sampled along rays `xi = (x - x0) / t` (§4.4,
 //! §4.5).
 //!
+//! Two materials: a stiffened gas is an ideal gas in the shifted pressure
+//! `P = p + p_inf` (its Hugoniot and isentropes are the ideal-gas ones in
+//! `P`, and `c^2 = gamma P / rho`), while the momentum balance and the
+//! contact conditions involve `p` itself. Every formula of Toro's ideal-gas
+//! solver is therefore used side by side with that side's `gamma_K` and its
+//! pressures shifted by its own `p_inf_K`; only the differences `p - p_K` in
+//! the pressure functions and the contact condition `p*_L = p*_R` stay
+//! unshifted (docs/verification.md, "Two materials"). With `p_inf = 0` and
+//! one `gamma` on both sides this is exactly Toro's solver.
+//!
 //! Conventions: `Primitive` holds density, velocity and pressure; `left` is
-//! the state at `x < x0`, `right` the state at `x > x0` at `t = 0`. Both
-//! states must have positive density and pressure. Initial data that would
-//! generate a vacuum (Toro's pressure positivity condition fails) are
-//! rejected with an error, not solved.
+//! the state at `x < x0` (material `left_material`), `right` the state at
+//! `x > x0` (material `right_material`) at `t = 0`; the contact keeps the
+//! materials apart for all times. Both states must have positive density and
+//! positive shifted pressure `p + p_inf` (so a liquid side may be in
+//! tension). Initial data that would generate a vacuum (or, for a liquid,
+//! the state `p = -p_inf` of zero sound speed) are rejected with an error,
+//! not solved. Units: SI or any consistent set.
 
-/// Primitive state of an ideal gas: density, velocity, pressure.
+/// Primitive state: density, velocity, pressure.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Primitive {
     pub rho: f64,
@@ -27,30 +42,24 @@ impl Primitive {
         Self { rho, u, p }
     }
 
-    /// Ideal-gas sound speed `c = sqrt(gamma p / rho)` (Toro 2009, ch. 1).
+    /// Ideal-gas sound speed `c = sqrt(gamma p / rho)` (Toro 2009, ch. 1);
+    /// for a stiffened gas use [`StiffGas::sound_speed`].
     pub fn sound_speed(&self, gamma: f64) -> f64 {
         (gamma * self.p / self.rho).sqrt()
     }
 
-    /// Conserved variables `(rho, rho u, E)` with
-    /// `E = rho u^2 / 2 + p / (gamma - 1)` (Toro 2009, §3.1).
+    /// Ideal-gas conserved variables `(rho, rho u, E)` with
+    /// `E = rho u^2 / 2 + p / (gamma - 1)` (Toro 2009, §3.1); for a
+    /// stiffened gas use [`StiffGas::conserved`].
     pub fn conserved(&self, gamma: f64) -> [f64; 3] {
-        [
-            self.rho,
-            self.rho * self.u,
-            0.5 * self.rho * self.u * self.u + self.p / (gamma - 1.0),
-        ]
+        StiffGas::ideal(gamma).conserved(self)
     }
 
-    /// Physical flux `(rho u, rho u^2 + p, u (E + p))` of the 1D Euler
-    /// equations (Toro 2009, §3.1).
+    /// Ideal-gas physical flux `(rho u, rho u^2 + p, u (E + p))` of the 1D
+    /// Euler equations (Toro 2009, §3.1); for a stiffened gas use
+    /// [`StiffGas::flux`].
     pub fn flux(&self, gamma: f64) -> [f64; 3] {
-        let e = self.conserved(gamma)[2];
-        [
-            self.rho * self.u,
-            self.rho * self.u * self.u + self.p,
-            self.u * (e + self.p),
-        ]
+        StiffGas::ideal(gamma).flux(self)
     }
 
     /// Mirror image under `x -> -x` (velocity changes sign).
@@ -63,12 +72,76 @@ impl Primitive {
     }
 }
 
-/// Riemann problem: piecewise constant data separated at a diaphragm.
+/// The material of one side of a Riemann problem: a stiffened gas
+/// `p = (gamma - 1) rho e - gamma p_inf` (Saurel & Abgrall 1999), the ideal
+/// gas for `p_inf = 0`. The same model as
+/// `crate::physics::eos::StiffenedGas` (this module depends on nothing else
+/// in the crate, hence its own type).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StiffGas {
+    /// Ratio of specific heats gamma (dimensionless, > 1).
+    pub gamma: f64,
+    /// Stiffening pressure p_inf (Pa or the problem's pressure unit), >= 0.
+    pub p_inf: f64,
+}
+
+impl StiffGas {
+    pub fn new(gamma: f64, p_inf: f64) -> Self {
+        Self { gamma, p_inf }
+    }
+
+    /// The ideal gas `p = (gamma - 1) rho e` (`p_inf = 0`).
+    pub fn ideal(gamma: f64) -> Self {
+        Self { gamma, p_inf: 0.0 }
+    }
+
+    /// Sound speed `c = sqrt(gamma (p + p_inf) / rho)`.
+    pub fn sound_speed(&self, s: &Primitive) -> f64 {
+        (self.gamma * (s.p + self.p_inf) / s.rho).sqrt()
+    }
+
+    /// Specific internal energy `e = (p + gamma p_inf) / ((gamma - 1) rho)`,
+    /// the stiffened-gas EOS solved for `e` (J/kg in SI).
+    pub fn internal_energy(&self, s: &Primitive) -> f64 {
+        (s.p + self.gamma * self.p_inf) / ((self.gamma - 1.0) * s.rho)
+    }
+
+    /// Conserved variables `(rho, rho u, E)` with `E = rho u^2 / 2 + rho e`
+    /// and `e` from [`StiffGas::internal_energy`] (Toro 2009, §3.1).
+    pub fn conserved(&self, s: &Primitive) -> [f64; 3] {
+        [
+            s.rho,
+            s.rho * s.u,
+            0.5 * s.rho * s.u * s.u + s.rho * self.internal_energy(s),
+        ]
+    }
+
+    /// Physical flux `(rho u, rho u^2 + p, u (E + p))` (Toro 2009, §3.1).
+    pub fn flux(&self, s: &Primitive) -> [f64; 3] {
+        let e = self.conserved(s)[2];
+        [s.rho * s.u, s.rho * s.u * s.u + s.p, s.u * (e + s.p)]
+    }
+
+    fn check(&self, side: &str) -> Result<(), String> {
+        let (g, pi) = (self.gamma, self.p_inf);
+        if !(g.is_finite() && g > 1.0) {
+            return Err(format!("{side} gamma must be finite and > 1, got {g}"));
+        }
+        if !(pi.is_finite() && pi >= 0.0) {
+            return Err(format!("{side} p_inf must be finite and >= 0, got {pi}"));
+        }
+        Ok(())
+    }
+}
+
+/// Riemann problem: piecewise constant data separated at a diaphragm, each
+/// side with its own material.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RiemannProblem {
     pub left: Primitive,
     pub right: Primitive,
-    pub gamma: f64,
+    pub left_material: StiffGas,
+    pub right_material: StiffGas,
 }
 
 /// A non-linear wave bounding the star region on one side.
@@ -109,7 +182,8 @@ impl Wave {
 pub struct RiemannSolution {
     left: Primitive,
     right: Primitive,
-    gamma: f64,
+    left_material: StiffGas,
+    right_material: StiffGas,
     p_star: f64,
     u_star: f64,
     rho_star_left: f64,
@@ -119,57 +193,87 @@ pub struct RiemannSolution {
     iterations: usize,
 }
 
-/// Relative change of `p` at which the Newton iteration stops.
+/// Relative change of the shifted pressure `p + min(p_inf_L, p_inf_R)` at
+/// which the Newton iteration stops.
 const PRESSURE_TOLERANCE: f64 = 1e-14;
 const MAX_ITERATIONS: usize = 200;
 
-fn check_state(s: &Primitive, side: &str) -> Result<(), String> {
+fn check_state(s: &Primitive, m: &StiffGas, side: &str) -> Result<(), String> {
     if !(s.rho.is_finite() && s.u.is_finite() && s.p.is_finite()) {
         return Err(format!("{side} state is not finite: {s:?}"));
     }
-    if s.rho <= 0.0 || s.p <= 0.0 {
+    if s.rho <= 0.0 || s.p + m.p_inf <= 0.0 {
         return Err(format!(
-            "{side} state needs rho > 0 and p > 0 (vacuum data are not supported): {s:?}"
+            "{side} state needs rho > 0 and p + p_inf > 0 (vacuum data are not supported): \
+             {s:?}, p_inf = {}",
+            m.p_inf
         ));
     }
     Ok(())
 }
 
 impl RiemannProblem {
+    /// One ideal gas `p = (gamma - 1) rho e` on both sides.
     pub fn new(left: Primitive, right: Primitive, gamma: f64) -> Self {
-        Self { left, right, gamma }
+        Self::two_materials(left, StiffGas::ideal(gamma), right, StiffGas::ideal(gamma))
     }
 
-    /// The problem seen in a mirror `x -> -x`: left and right swap and
-    /// velocities change sign.
+    /// `left` of material `left_material`, `right` of `right_material`.
+    pub fn two_materials(
+        left: Primitive,
+        left_material: StiffGas,
+        right: Primitive,
+        right_material: StiffGas,
+    ) -> Self {
+        Self {
+            left,
+            right,
+            left_material,
+            right_material,
+        }
+    }
+
+    /// The problem seen in a mirror `x -> -x`: left and right (states and
+    /// materials) swap and velocities change sign.
     pub fn mirrored(&self) -> Self {
         Self {
             left: self.right.mirrored(),
             right: self.left.mirrored(),
-            gamma: self.gamma,
+            left_material: self.right_material,
+            right_material: self.left_material,
         }
     }
 
-    /// Pressure function of one side and its derivative with respect to p.
+    /// Lowest star pressure with a positive shifted pressure on both sides,
+    /// `-min(p_inf_L, p_inf_R)` (0 for ideal gases, Toro 2009 §4.3.1).
+    fn p_min(&self) -> f64 {
+        // `0.0 - x` rather than `-x`: +0, not -0, for two ideal gases.
+        0.0 - self.left_material.p_inf.min(self.right_material.p_inf)
+    }
+
+    /// Pressure function of one side and its derivative with respect to p,
+    /// with the side's pressures shifted by its `p_inf` (`P = p + p_inf`).
     ///
-    /// Shock branch (p > p_K): `f_K = (p - p_K) sqrt(A_K / (p + B_K))`,
-    /// `A_K = 2 / ((gamma + 1) rho_K)`, `B_K = (gamma - 1) p_K / (gamma + 1)`
+    /// Shock branch (p > p_K): `f_K = (p - p_K) sqrt(A_K / (P + B_K))`,
+    /// `A_K = 2 / ((gamma + 1) rho_K)`, `B_K = (gamma - 1) P_K / (gamma + 1)`
     /// (Toro 2009, eqs. 4.6-4.8). Rarefaction branch (p <= p_K):
-    /// `f_K = 2 c_K / (gamma - 1) ((p / p_K)^((gamma - 1) / (2 gamma)) - 1)`
-    /// (same equations). Derivatives: Toro (2009) eq. 4.37.
-    fn pressure_function(&self, p: f64, s: &Primitive) -> (f64, f64) {
-        let g = self.gamma;
-        let c = s.sound_speed(g);
+    /// `f_K = 2 c_K / (gamma - 1) ((P / P_K)^((gamma - 1) / (2 gamma)) - 1)`
+    /// with `c_K^2 = gamma P_K / rho_K` (same equations). Derivatives: Toro
+    /// (2009) eq. 4.37.
+    fn pressure_function(p: f64, s: &Primitive, m: &StiffGas) -> (f64, f64) {
+        let g = m.gamma;
+        let c = m.sound_speed(s);
+        let (pk, pp) = (s.p + m.p_inf, p + m.p_inf);
         if p > s.p {
             let a = 2.0 / ((g + 1.0) * s.rho);
-            let b = (g - 1.0) / (g + 1.0) * s.p;
-            let q = (a / (p + b)).sqrt();
+            let b = (g - 1.0) / (g + 1.0) * pk;
+            let q = (a / (pp + b)).sqrt();
             let f = (p - s.p) * q;
-            let df = q * (1.0 - 0.5 * (p - s.p) / (b + p));
+            let df = q * (1.0 - 0.5 * (p - s.p) / (b + pp));
             (f, df)
         } else {
             let z = (g - 1.0) / (2.0 * g);
-            let ratio = p / s.p;
+            let ratio = pp / pk;
             let f = 2.0 * c / (g - 1.0) * (ratio.powf(z) - 1.0);
             let df = 1.0 / (s.rho * c) * ratio.powf(-(g + 1.0) / (2.0 * g));
             (f, df)
@@ -179,53 +283,86 @@ impl RiemannProblem {
     /// `f(p) = f_L(p) + f_R(p) + (u_R - u_L)` (Toro 2009, eq. 4.5) and its
     /// derivative.
     fn total_pressure_function(&self, p: f64) -> (f64, f64) {
-        let (fl, dfl) = self.pressure_function(p, &self.left);
-        let (fr, dfr) = self.pressure_function(p, &self.right);
+        let (fl, dfl) = Self::pressure_function(p, &self.left, &self.left_material);
+        let (fr, dfr) = Self::pressure_function(p, &self.right, &self.right_material);
         (fl + fr + (self.right.u - self.left.u), dfl + dfr)
+    }
+
+    /// Initial guess of the Newton iteration, strictly above `p_min`.
+    ///
+    /// One material on both sides: the two-rarefaction approximation (Toro
+    /// 2009, eq. 4.46) in the shifted pressure, exact when both waves are
+    /// rarefactions and above `p_min` whenever the vacuum check passed. Two
+    /// materials: the primitive-variable guess (Toro 2009, eq. 4.47), moved
+    /// half-way between `p_min` and the larger initial pressure if it is not
+    /// above `p_min`.
+    fn initial_guess(&self, cl: f64, cr: f64) -> f64 {
+        let (l, r) = (self.left, self.right);
+        let (ml, mr) = (self.left_material, self.right_material);
+        let p_min = self.p_min();
+        let du = r.u - l.u;
+        let p = if ml == mr {
+            let (g, pi) = (ml.gamma, ml.p_inf);
+            let z = (g - 1.0) / (2.0 * g);
+            let num = cl + cr - 0.5 * (g - 1.0) * du;
+            let den = cl / (l.p + pi).powf(z) + cr / (r.p + pi).powf(z);
+            (num / den).powf(1.0 / z) - pi
+        } else {
+            0.5 * (l.p + r.p) - 0.125 * du * (l.rho + r.rho) * (cl + cr)
+        };
+        if p.is_finite() && p > p_min {
+            p
+        } else if ml == mr {
+            // Toro's fallback, the mean: above p_min as both p_K are.
+            0.5 * (l.p + r.p)
+        } else {
+            // Above p_min since the side of the smaller p_inf has p_K > p_min.
+            p_min + 0.5 * (l.p.max(r.p) - p_min)
+        }
     }
 
     /// Solve the Riemann problem exactly.
     ///
-    /// Errors on non-finite or non-positive densities / pressures, on
-    /// `gamma <= 1`, and on data that generate a vacuum (Toro 2009, eq.
-    /// 4.40: a vacuum forms when `2 (c_L + c_R) / (gamma - 1) <= u_R - u_L`).
+    /// Errors on non-finite or non-positive densities, on `p + p_inf <= 0`
+    /// on either side, on `gamma <= 1` or `p_inf < 0`, and on data that
+    /// generate a vacuum: the root must lie above `p_min = -min(p_inf_L,
+    /// p_inf_R)`, i.e. `f(p_min) < 0`. For ideal gases (`p_min = 0`) this is
+    /// Toro's pressure positivity condition (2009, eq. 4.40),
+    /// `2 c_L / (gamma_L - 1) + 2 c_R / (gamma_R - 1) > u_R - u_L`, which is
+    /// also the condition for two stiffened gases of equal `p_inf`.
     pub fn solve(&self) -> Result<RiemannSolution, String> {
-        let g = self.gamma;
-        if !(g.is_finite() && g > 1.0) {
-            return Err(format!("gamma must be finite and > 1, got {g}"));
-        }
-        check_state(&self.left, "left")?;
-        check_state(&self.right, "right")?;
+        let (ml, mr) = (self.left_material, self.right_material);
+        ml.check("left")?;
+        mr.check("right")?;
+        check_state(&self.left, &ml, "left")?;
+        check_state(&self.right, &mr, "right")?;
         let (l, r) = (self.left, self.right);
-        let cl = l.sound_speed(g);
-        let cr = r.sound_speed(g);
+        let cl = ml.sound_speed(&l);
+        let cr = mr.sound_speed(&r);
         let du = r.u - l.u;
-        // Pressure positivity condition (Toro 2009, eq. 4.40).
-        let du_crit = 2.0 * (cl + cr) / (g - 1.0);
-        if du_crit <= du {
+        let p_min = self.p_min();
+        // Generalised pressure positivity condition (Toro 2009, eq. 4.40).
+        let (f_min, _) = self.total_pressure_function(p_min);
+        if f_min >= 0.0 || f_min.is_nan() {
+            let du_crit = 2.0 * cl / (ml.gamma - 1.0) + 2.0 * cr / (mr.gamma - 1.0);
             return Err(format!(
-                "vacuum is generated: u_R - u_L = {du} >= 2 (c_L + c_R)/(gamma - 1) = {du_crit}"
+                "vacuum is generated: f(p_min = {p_min}) = {f_min} >= 0 \
+                 (u_R - u_L = {du}, 2 c_L/(gamma_L - 1) + 2 c_R/(gamma_R - 1) = {du_crit})"
             ));
         }
 
-        // Initial guess: two-rarefaction approximation (Toro 2009, eq. 4.46),
-        // exact when both waves are rarefactions and positive whenever the
-        // positivity condition holds.
-        let z = (g - 1.0) / (2.0 * g);
-        let num = cl + cr - 0.5 * (g - 1.0) * du;
-        let den = cl / l.p.powf(z) + cr / r.p.powf(z);
-        let mut p = (num / den).powf(1.0 / z);
-        let p_floor = 1e-300_f64.max(1e-16 * l.p.min(r.p));
-        if !(p.is_finite() && p > 0.0) {
-            p = 0.5 * (l.p + r.p);
-        }
+        let mut p = self.initial_guess(cl, cr);
+        // Smallest distance kept from p_min (Toro 2009, §4.3.1: a small
+        // positive floor for the ideal gas).
+        let floor = 1e-300_f64.max(1e-16 * (l.p + ml.p_inf).min(r.p + mr.p_inf));
+        let p_floor = p_min + floor;
 
         // Newton-Raphson on f(p) = 0 (Toro 2009, eq. 4.44). f is monotone
         // increasing and concave, so after at most one step the iterates
-        // approach the root monotonically from below; negative iterates are
-        // clamped to a small positive floor (Toro 2009, §4.3.1). A bracket is
-        // kept and bisection takes over if a step ever leaves it.
-        let (mut lo, mut hi) = (0.0_f64, f64::INFINITY);
+        // approach the root monotonically from below; iterates below p_min
+        // are clamped to a small floor above it (Toro 2009, §4.3.1). A
+        // bracket is kept and bisection takes over if a step ever leaves it.
+        let (mut lo, mut hi) = (p_min, f64::INFINITY);
         let mut iterations = 0;
         let mut converged = false;
         while iterations < MAX_ITERATIONS {
@@ -245,11 +382,12 @@ impl RiemannProblem {
                 p_new = if hi.is_finite() {
                     0.5 * (lo + hi)
                 } else {
-                    2.0 * p.max(p_floor)
+                    p_min + 2.0 * (p - p_min).max(floor)
                 };
             }
             let p_new = p_new.max(p_floor);
-            let change = 2.0 * (p_new - p).abs() / (p_new + p);
+            // Relative change of the shifted pressure (of p itself for ideal gases).
+            let change = 2.0 * (p_new - p).abs() / ((p_new - p_min) + (p - p_min));
             p = p_new;
             if change < PRESSURE_TOLERANCE {
                 converged = true;
@@ -262,56 +400,19 @@ impl RiemannProblem {
             ));
         }
         let p_star = p;
-        let (fl, _) = self.pressure_function(p_star, &l);
-        let (fr, _) = self.pressure_function(p_star, &r);
+        let (fl, _) = Self::pressure_function(p_star, &l, &ml);
+        let (fr, _) = Self::pressure_function(p_star, &r, &mr);
         // Star velocity (Toro 2009, eq. 4.9).
         let u_star = 0.5 * (l.u + r.u) + 0.5 * (fr - fl);
 
-        let gm = (g - 1.0) / (g + 1.0);
-        let (rho_star_left, left_wave) = if p_star > l.p {
-            // Left shock: density (Toro 2009, eq. 4.50), speed (eq. 4.52).
-            let ratio = p_star / l.p;
-            let rho = l.rho * (ratio + gm) / (gm * ratio + 1.0);
-            let speed = l.u - cl * ((g + 1.0) / (2.0 * g) * ratio + (g - 1.0) / (2.0 * g)).sqrt();
-            (rho, Wave::Shock { speed })
-        } else {
-            // Left rarefaction: isentropic density (Toro 2009, eq. 4.53),
-            // c*_L (eq. 4.54), head and tail speeds (eq. 4.55).
-            let ratio = p_star / l.p;
-            let rho = l.rho * ratio.powf(1.0 / g);
-            let c_star = cl * ratio.powf(z);
-            (
-                rho,
-                Wave::Rarefaction {
-                    head: l.u - cl,
-                    tail: u_star - c_star,
-                },
-            )
-        };
-        let (rho_star_right, right_wave) = if p_star > r.p {
-            // Right shock: density (Toro 2009, eq. 4.57), speed (eq. 4.59).
-            let ratio = p_star / r.p;
-            let rho = r.rho * (ratio + gm) / (gm * ratio + 1.0);
-            let speed = r.u + cr * ((g + 1.0) / (2.0 * g) * ratio + (g - 1.0) / (2.0 * g)).sqrt();
-            (rho, Wave::Shock { speed })
-        } else {
-            // Right rarefaction (Toro 2009, eqs. 4.60-4.62).
-            let ratio = p_star / r.p;
-            let rho = r.rho * ratio.powf(1.0 / g);
-            let c_star = cr * ratio.powf(z);
-            (
-                rho,
-                Wave::Rarefaction {
-                    head: r.u + cr,
-                    tail: u_star + c_star,
-                },
-            )
-        };
+        let (rho_star_left, left_wave) = star_side(&l, &ml, cl, p_star, u_star, -1.0);
+        let (rho_star_right, right_wave) = star_side(&r, &mr, cr, p_star, u_star, 1.0);
 
         Ok(RiemannSolution {
             left: l,
             right: r,
-            gamma: g,
+            left_material: ml,
+            right_material: mr,
             p_star,
             u_star,
             rho_star_left,
@@ -323,13 +424,48 @@ impl RiemannProblem {
     }
 }
 
+/// Star density and wave of one side (`sign = -1` left, `+1` right), with the
+/// side's pressures shifted by its `p_inf`.
+///
+/// Shock: density from the Hugoniot (Toro 2009, eqs. 4.50 / 4.57), speed
+/// (eqs. 4.52 / 4.59). Rarefaction: isentropic density (eqs. 4.53 / 4.60),
+/// `c*` (eqs. 4.54 / 4.61), head and tail speeds (eqs. 4.55 / 4.62).
+fn star_side(
+    s: &Primitive,
+    m: &StiffGas,
+    c: f64,
+    p_star: f64,
+    u_star: f64,
+    sign: f64,
+) -> (f64, Wave) {
+    let g = m.gamma;
+    let ratio = (p_star + m.p_inf) / (s.p + m.p_inf);
+    if p_star > s.p {
+        let gm = (g - 1.0) / (g + 1.0);
+        let rho = s.rho * (ratio + gm) / (gm * ratio + 1.0);
+        let speed = s.u + sign * c * ((g + 1.0) / (2.0 * g) * ratio + (g - 1.0) / (2.0 * g)).sqrt();
+        (rho, Wave::Shock { speed })
+    } else {
+        let z = (g - 1.0) / (2.0 * g);
+        let rho = s.rho * ratio.powf(1.0 / g);
+        let c_star = c * ratio.powf(z);
+        (
+            rho,
+            Wave::Rarefaction {
+                head: s.u + sign * c,
+                tail: u_star + sign * c_star,
+            },
+        )
+    }
+}
+
 impl RiemannSolution {
-    /// Pressure in the star region.
+    /// Pressure in the star region (continuous across the contact).
     pub fn p_star(&self) -> f64 {
         self.p_star
     }
 
-    /// Velocity of the contact (and of the gas) in the star region.
+    /// Velocity of the contact (and of the fluid) in the star region.
     pub fn u_star(&self) -> f64 {
         self.u_star
     }
@@ -354,8 +490,59 @@ impl RiemannSolution {
         self.right_wave
     }
 
+    /// The gamma of the left material: the common gamma of a problem built
+    /// with [`RiemannProblem::new`] (one ideal gas). For two materials use
+    /// [`RiemannSolution::gamma_left`] / [`RiemannSolution::gamma_right`].
     pub fn gamma(&self) -> f64 {
-        self.gamma
+        self.left_material.gamma
+    }
+
+    /// Gamma of the material left of the contact.
+    pub fn gamma_left(&self) -> f64 {
+        self.left_material.gamma
+    }
+
+    /// Gamma of the material right of the contact.
+    pub fn gamma_right(&self) -> f64 {
+        self.right_material.gamma
+    }
+
+    /// `p_inf` of the material left of the contact.
+    pub fn p_inf_left(&self) -> f64 {
+        self.left_material.p_inf
+    }
+
+    /// `p_inf` of the material right of the contact.
+    pub fn p_inf_right(&self) -> f64 {
+        self.right_material.p_inf
+    }
+
+    /// Material left of the contact.
+    pub fn left_material(&self) -> StiffGas {
+        self.left_material
+    }
+
+    /// Material right of the contact.
+    pub fn right_material(&self) -> StiffGas {
+        self.right_material
+    }
+
+    /// Material on the ray `xi`: the left one for `xi <= u*` (the side
+    /// [`RiemannSolution::sample`] takes on the contact itself), else the
+    /// right one.
+    pub fn material_at(&self, xi: f64) -> StiffGas {
+        if xi <= self.u_star {
+            self.left_material
+        } else {
+            self.right_material
+        }
+    }
+
+    /// Specific internal energy of the state `s` sampled on the ray `xi`,
+    /// `e = (p + gamma p_inf) / ((gamma - 1) rho)` with the material on that
+    /// ray ([`RiemannSolution::material_at`]).
+    pub fn internal_energy(&self, xi: f64, s: &Primitive) -> f64 {
+        self.material_at(xi).internal_energy(s)
     }
 
     pub fn left_state(&self) -> Primitive {
@@ -382,7 +569,6 @@ impl RiemannSolution {
 
     /// State on the ray `xi = (x - x0) / t` (Toro 2009, §4.5).
     pub fn sample(&self, xi: f64) -> Primitive {
-        let g = self.gamma;
         if xi <= self.u_star {
             let star = Primitive::new(self.rho_star_left, self.u_star, self.p_star);
             let l = self.left;
@@ -400,13 +586,16 @@ impl RiemannSolution {
                     } else if xi >= tail {
                         star
                     } else {
-                        // Inside the left fan (Toro 2009, eq. 4.56).
-                        let cl = l.sound_speed(g);
+                        // Inside the left fan (Toro 2009, eq. 4.56), with
+                        // p + p_inf on the ideal-gas isentrope.
+                        let m = self.left_material;
+                        let g = m.gamma;
+                        let cl = m.sound_speed(&l);
                         let base = 2.0 / (g + 1.0) + (g - 1.0) / ((g + 1.0) * cl) * (l.u - xi);
                         Primitive::new(
                             l.rho * base.powf(2.0 / (g - 1.0)),
                             2.0 / (g + 1.0) * (cl + 0.5 * (g - 1.0) * l.u + xi),
-                            l.p * base.powf(2.0 * g / (g - 1.0)),
+                            (l.p + m.p_inf) * base.powf(2.0 * g / (g - 1.0)) - m.p_inf,
                         )
                     }
                 }
@@ -428,13 +617,16 @@ impl RiemannSolution {
                     } else if xi <= tail {
                         star
                     } else {
-                        // Inside the right fan (Toro 2009, eq. 4.63).
-                        let cr = r.sound_speed(g);
+                        // Inside the right fan (Toro 2009, eq. 4.63), with
+                        // p + p_inf on the ideal-gas isentrope.
+                        let m = self.right_material;
+                        let g = m.gamma;
+                        let cr = m.sound_speed(&r);
                         let base = 2.0 / (g + 1.0) - (g - 1.0) / ((g + 1.0) * cr) * (r.u - xi);
                         Primitive::new(
                             r.rho * base.powf(2.0 / (g - 1.0)),
                             2.0 / (g + 1.0) * (-cr + 0.5 * (g - 1.0) * r.u + xi),
-                            r.p * base.powf(2.0 * g / (g - 1.0)),
+                            (r.p + m.p_inf) * base.powf(2.0 * g / (g - 1.0)) - m.p_inf,
                         )
                     }
                 }
@@ -594,7 +786,7 @@ mod tests {
         problems.push(liu);
         for (k, prob) in problems.iter().enumerate() {
             let sol = prob.solve().unwrap();
-            let g = prob.gamma;
+            let g = prob.left_material.gamma;
             let x_max = 1.5 * sol.max_signal_speed() + 1.0;
             let t = 1.0;
             let n = 2_000_000;
@@ -654,7 +846,7 @@ mod tests {
         // crossing family are constant.
         for (prob, _) in toro_tests() {
             let sol = prob.solve().unwrap();
-            let g = prob.gamma;
+            let g = prob.left_material.gamma;
             if let Wave::Rarefaction { head, tail } = sol.left_wave() {
                 let l = prob.left;
                 let eps = 1e-9 * (1.0 + head.abs() + tail.abs());
@@ -756,5 +948,423 @@ mod tests {
         }
         assert_eq!(sample_at(&sol, 0.4, x0, 0.0), prim(1.0, 0.0, 1.0));
         assert_eq!(sample_at(&sol, 0.6, x0, 0.0), prim(0.125, 0.0, 0.1));
+    }
+
+    // ---- Two materials (stiffened gases, Saurel & Abgrall 1999) ----
+
+    /// Water after Saurel & Abgrall (1999): gamma 4.4, p_inf 6e8 Pa.
+    fn water() -> StiffGas {
+        StiffGas::new(4.4, 6e8)
+    }
+
+    fn air() -> StiffGas {
+        StiffGas::ideal(1.4)
+    }
+
+    /// Water at 1e9 Pa (left) against air at 1e5 Pa of density `rho_air` (right),
+    /// both at rest (docs/verification.md).
+    fn water_air(rho_air: f64) -> RiemannProblem {
+        RiemannProblem::two_materials(
+            prim(1000.0, 0.0, 1e9),
+            water(),
+            prim(rho_air, 0.0, 1e5),
+            air(),
+        )
+    }
+
+    /// Two-material problems, left wave + right wave: water rarefaction + air
+    /// shock (twice); air rarefaction + water shock (compressed air driving into
+    /// water); two shocks (collision); two rarefactions; two waters of different
+    /// fits, rarefaction + shock, and pulled apart into tension (p* < 0, two
+    /// rarefactions).
+    fn two_material_problems() -> Vec<RiemannProblem> {
+        vec![
+            water_air(50.0),
+            water_air(1.0),
+            RiemannProblem::two_materials(
+                prim(50.0, 0.0, 1e8),
+                air(),
+                prim(1000.0, 0.0, 1e5),
+                water(),
+            ),
+            RiemannProblem::two_materials(
+                prim(1000.0, 100.0, 1e5),
+                water(),
+                prim(1.2, -300.0, 1e5),
+                air(),
+            ),
+            RiemannProblem::two_materials(
+                prim(1000.0, -20.0, 1e5),
+                water(),
+                prim(1.2, 50.0, 1e5),
+                air(),
+            ),
+            RiemannProblem::two_materials(
+                prim(1000.0, 0.0, 2e8),
+                water(),
+                prim(1050.0, 10.0, 1e5),
+                StiffGas::new(7.15, 3e8),
+            ),
+            RiemannProblem::two_materials(
+                prim(1000.0, -10.0, 1e5),
+                water(),
+                prim(1000.0, 10.0, 1e5),
+                StiffGas::new(7.15, 3e8),
+            ),
+        ]
+    }
+
+    /// The former ideal-gas solver (one gamma, Toro 2009 ch. 4, eqs. 4.5-4.62),
+    /// kept here as the reference the general solver must reproduce:
+    /// `[p*, u*, rho*L, rho*R, left wave min speed, left max, right min, right max]`.
+    fn ideal_gas_reference(l: Primitive, r: Primitive, g: f64) -> [f64; 8] {
+        let cl = l.sound_speed(g);
+        let cr = r.sound_speed(g);
+        let f = |p: f64, s: &Primitive, c: f64| -> (f64, f64) {
+            if p > s.p {
+                let a = 2.0 / ((g + 1.0) * s.rho);
+                let b = (g - 1.0) / (g + 1.0) * s.p;
+                let q = (a / (p + b)).sqrt();
+                ((p - s.p) * q, q * (1.0 - 0.5 * (p - s.p) / (b + p)))
+            } else {
+                let z = (g - 1.0) / (2.0 * g);
+                (
+                    2.0 * c / (g - 1.0) * ((p / s.p).powf(z) - 1.0),
+                    1.0 / (s.rho * c) * (p / s.p).powf(-(g + 1.0) / (2.0 * g)),
+                )
+            }
+        };
+        let z = (g - 1.0) / (2.0 * g);
+        let du = r.u - l.u;
+        let mut p = ((cl + cr - 0.5 * (g - 1.0) * du) / (cl / l.p.powf(z) + cr / r.p.powf(z)))
+            .powf(1.0 / z);
+        for _ in 0..100 {
+            let (fl, dfl) = f(p, &l, cl);
+            let (fr, dfr) = f(p, &r, cr);
+            let p_new = (p - (fl + fr + du) / (dfl + dfr)).max(1e-16 * l.p.min(r.p));
+            let done = 2.0 * (p_new - p).abs() / (p_new + p) < 1e-14;
+            p = p_new;
+            if done {
+                break;
+            }
+        }
+        let u = 0.5 * (l.u + r.u) + 0.5 * (f(p, &r, cr).0 - f(p, &l, cl).0);
+        let gm = (g - 1.0) / (g + 1.0);
+        let side = |s: &Primitive, c: f64, sign: f64| -> (f64, f64, f64) {
+            let ratio = p / s.p;
+            if p > s.p {
+                let speed = s.u + sign * c * ((g + 1.0) / (2.0 * g) * ratio + z).sqrt();
+                (s.rho * (ratio + gm) / (gm * ratio + 1.0), speed, speed)
+            } else {
+                let (head, tail) = (s.u + sign * c, u + sign * c * ratio.powf(z));
+                (s.rho * ratio.powf(1.0 / g), head.min(tail), head.max(tail))
+            }
+        };
+        let (rl, l0, l1) = side(&l, cl, -1.0);
+        let (rr, r0, r1) = side(&r, cr, 1.0);
+        [p, u, rl, rr, l0, l1, r0, r1]
+    }
+
+    /// (a) With p_inf = 0 and one gamma the two-material solver is the ideal-gas
+    /// solver: Toro's five tests, star values and wave speeds to 1e-12 relative, and
+    /// the profile of `two_materials` equals that of `new`.
+    #[test]
+    fn zero_p_inf_reproduces_the_ideal_gas_solver() {
+        for (k, (prob, _)) in toro_tests().iter().enumerate() {
+            let g = prob.left_material.gamma;
+            let reference = ideal_gas_reference(prob.left, prob.right, g);
+            let two = RiemannProblem::two_materials(
+                prob.left,
+                StiffGas::new(g, 0.0),
+                prob.right,
+                StiffGas::new(g, 0.0),
+            );
+            let sol = two.solve().unwrap();
+            let got = [
+                sol.p_star(),
+                sol.u_star(),
+                sol.rho_star_left(),
+                sol.rho_star_right(),
+                sol.left_wave().min_speed(),
+                sol.left_wave().max_speed(),
+                sol.right_wave().min_speed(),
+                sol.right_wave().max_speed(),
+            ];
+            // u* of Toro's test 2 is 0: compare it on the scale of the sound speed.
+            let scale = [
+                1.0,
+                1.0 + prob.left.sound_speed(g),
+                1.0,
+                1.0,
+                1.0,
+                1.0,
+                1.0,
+                1.0,
+            ];
+            for i in 0..8 {
+                let tol = 1e-12 * reference[i].abs().max(scale[i]);
+                assert!(
+                    (got[i] - reference[i]).abs() <= tol,
+                    "test {}: quantity {i}: {} vs {}",
+                    k + 1,
+                    got[i],
+                    reference[i]
+                );
+            }
+            let one = prob.solve().unwrap();
+            assert_eq!(one, sol);
+        }
+    }
+
+    /// (b) The published reference values (docs/verification.md): water at 1e9 Pa
+    /// against air at 1e5 Pa, to the digits given.
+    #[test]
+    fn water_against_air_reference_values() {
+        for (rho_air, p_ref, u_ref) in [(50.0, 1.42e7, 483.0), (1.0, 4.80e5, 492.0)] {
+            let sol = water_air(rho_air).solve().unwrap();
+            let (p, u) = (sol.p_star(), sol.u_star());
+            // Three significant digits: half a unit in the last one.
+            assert!(
+                (p - p_ref).abs() <= 0.005 * 10f64.powf(p_ref.log10().floor()),
+                "air {rho_air} kg/m^3: p* = {p} Pa, expected {p_ref}"
+            );
+            assert!(
+                (u - u_ref).abs() <= 0.5,
+                "air {rho_air} kg/m^3: u* = {u} m/s, expected {u_ref}"
+            );
+            // Water expands (rarefaction), air is shocked.
+            assert!(!sol.left_wave().is_shock() && sol.right_wave().is_shock());
+            assert!(sol.iterations() <= 30, "{} iterations", sol.iterations());
+            assert_eq!((sol.gamma_left(), sol.p_inf_left()), (4.4, 6e8));
+            assert_eq!((sol.gamma_right(), sol.p_inf_right()), (1.4, 0.0));
+            assert_eq!(sol.gamma(), 4.4);
+        }
+    }
+
+    /// Rays just inside the waves of a solution, on both sides of each edge.
+    fn eps_of(sol: &RiemannSolution) -> f64 {
+        1e-9 * (1.0 + sol.max_signal_speed())
+    }
+
+    /// (c) Across each shock the sampled states satisfy the Rankine-Hugoniot
+    /// conditions `F(U_b) - S U_b = F(U_a) - S U_a` (mass, momentum and energy
+    /// fluxes equal in the shock frame) with `E = rho u^2 / 2 + rho e` and `e` of
+    /// the stiffened gas; across a rarefaction `(p + p_inf) / rho^gamma` and the
+    /// Riemann invariant `u +- 2 c / (gamma - 1)` are constant, `xi = u -+ c`, and
+    /// the fan meets the neighbouring states.
+    #[test]
+    fn two_material_jump_conditions_and_fans() {
+        let mut shocks = 0;
+        let mut fans = 0;
+        for (k, prob) in two_material_problems().iter().enumerate() {
+            let sol = prob.solve().unwrap();
+            let eps = eps_of(&sol);
+            for (wave, m, sign, initial) in [
+                (sol.left_wave(), prob.left_material, -1.0, prob.left),
+                (sol.right_wave(), prob.right_material, 1.0, prob.right),
+            ] {
+                match wave {
+                    Wave::Shock { speed } => {
+                        shocks += 1;
+                        let ahead = sol.sample(speed + sign * eps);
+                        let behind = sol.sample(speed - sign * eps);
+                        assert_eq!(ahead, initial, "problem {k}");
+                        let (ua, ub) = (m.conserved(&ahead), m.conserved(&behind));
+                        let (fa, fb) = (m.flux(&ahead), m.flux(&behind));
+                        for i in 0..3 {
+                            let ja = fa[i] - speed * ua[i];
+                            let jb = fb[i] - speed * ub[i];
+                            let scale = fa[i].abs()
+                                + fb[i].abs()
+                                + (speed * ua[i]).abs()
+                                + (speed * ub[i]).abs();
+                            assert!(
+                                (ja - jb).abs() <= 1e-11 * scale,
+                                "problem {k} sign {sign} component {i}: {ja} vs {jb}"
+                            );
+                        }
+                    }
+                    Wave::Rarefaction { head, tail } => {
+                        fans += 1;
+                        let g = m.gamma;
+                        let pk = initial.p + m.p_inf;
+                        // Fan edges meet the initial and the star states.
+                        let at_head = sol.sample(head + sign * eps);
+                        let in_head = sol.sample(head - sign * eps);
+                        let at_tail = sol.sample(tail - sign * eps);
+                        assert_eq!(at_head, initial);
+                        assert!((in_head.p - initial.p).abs() < 1e-6 * pk);
+                        assert!((at_tail.p - sol.p_star()).abs() < 1e-6 * pk);
+                        let star_rho = if sign < 0.0 {
+                            sol.rho_star_left()
+                        } else {
+                            sol.rho_star_right()
+                        };
+                        assert!((at_tail.rho - star_rho).abs() < 1e-6 * star_rho);
+                        let j0 = initial.u - sign * 2.0 * m.sound_speed(&initial) / (g - 1.0);
+                        let s0 = pk / initial.rho.powf(g);
+                        for i in 1..50 {
+                            let xi = head + (tail - head) * i as f64 / 50.0;
+                            let s = sol.sample(xi);
+                            let c = m.sound_speed(&s);
+                            let j = s.u - sign * 2.0 * c / (g - 1.0);
+                            let cscale = 1.0 + c + s.u.abs();
+                            assert!((j - j0).abs() < 1e-10 * cscale, "problem {k}: {j} vs {j0}");
+                            let sk = (s.p + m.p_inf) / s.rho.powf(g);
+                            assert!((sk - s0).abs() < 1e-10 * s0, "problem {k}: {sk} vs {s0}");
+                            assert!((s.u + sign * c - xi).abs() < 1e-10 * cscale);
+                        }
+                        // The star state is on the same isentrope.
+                        let ss = (sol.p_star() + m.p_inf) / star_rho.powf(g);
+                        assert!((ss - s0).abs() < 1e-10 * s0);
+                    }
+                }
+            }
+        }
+        assert!(shocks >= 6 && fans >= 8, "{shocks} shocks, {fans} fans");
+    }
+
+    /// (d) The mirrored two-material problem gives the mirrored solution.
+    #[test]
+    fn two_material_mirror_symmetry() {
+        let rel = |x: f64, y: f64| (x - y).abs() / (x.abs() + y.abs() + 1e-300);
+        for prob in two_material_problems() {
+            let a = prob.solve().unwrap();
+            let b = prob.mirrored().solve().unwrap();
+            assert_eq!(b.left_material(), a.right_material());
+            assert!(rel(a.p_star(), b.p_star()) < 1e-12);
+            let uscale = 1.0 + a.max_signal_speed();
+            assert!((a.u_star() + b.u_star()).abs() < 1e-12 * uscale);
+            assert!(rel(a.rho_star_left(), b.rho_star_right()) < 1e-12);
+            assert!(rel(a.rho_star_right(), b.rho_star_left()) < 1e-12);
+            let smax = a.max_signal_speed();
+            for i in 0..=400 {
+                let xi = -1.2 * smax + 2.4 * smax * i as f64 / 400.0;
+                if (xi - a.u_star()).abs() < 1e-9 * uscale {
+                    continue; // on the contact
+                }
+                let (s, m) = (a.sample(xi), b.sample(-xi));
+                assert!(rel(s.rho, m.rho) < 1e-10, "xi {xi}: {s:?} vs {m:?}");
+                assert!(
+                    (s.u + m.u).abs() < 1e-10 * uscale,
+                    "xi {xi}: {s:?} vs {m:?}"
+                );
+                assert!(
+                    (s.p - m.p).abs() < 1e-10 * (s.p.abs() + a.p_inf_left() + a.p_inf_right()),
+                    "xi {xi}: {s:?} vs {m:?}"
+                );
+                assert_eq!(a.material_at(xi), b.material_at(-xi));
+            }
+        }
+    }
+
+    /// (e) Mechanical equilibrium at the contact: pressure and velocity are
+    /// continuous, the star velocities reached from each side through its own
+    /// pressure function (`u*_L = u_L - f_L(p*)`, `u*_R = u_R + f_R(p*)`, Toro 2009
+    /// eq. 4.9) agree, and the materials change there.
+    #[test]
+    fn contact_is_in_pressure_and_velocity_equilibrium() {
+        for (k, prob) in two_material_problems().iter().enumerate() {
+            let sol = prob.solve().unwrap();
+            let eps = eps_of(&sol);
+            let (a, b) = (
+                sol.sample(sol.u_star() - eps),
+                sol.sample(sol.u_star() + eps),
+            );
+            assert_eq!((a.p, a.u), (b.p, b.u), "problem {k}");
+            assert_eq!((a.rho, b.rho), (sol.rho_star_left(), sol.rho_star_right()));
+            let p = sol.p_star();
+            let (fl, _) = RiemannProblem::pressure_function(p, &prob.left, &prob.left_material);
+            let (fr, _) = RiemannProblem::pressure_function(p, &prob.right, &prob.right_material);
+            let (ul, ur) = (prob.left.u - fl, prob.right.u + fr);
+            let scale = 1.0 + sol.max_signal_speed();
+            assert!((ul - ur).abs() < 1e-10 * scale, "problem {k}: {ul} vs {ur}");
+            assert!((ul - sol.u_star()).abs() < 1e-10 * scale);
+            assert_eq!(sol.material_at(sol.u_star() - eps), prob.left_material);
+            assert_eq!(sol.material_at(sol.u_star() + eps), prob.right_material);
+            if k == 6 {
+                assert!(p < 0.0, "water pulled apart: p* = {p} Pa");
+            }
+            // Both star states have a positive shifted pressure and sound speed.
+            assert!(p + prob.left_material.p_inf > 0.0 && p + prob.right_material.p_inf > 0.0);
+        }
+    }
+
+    /// The conserved integrals of the sampled two-material profile, each ray with
+    /// its own material's energy, against the flux balance of the initial data
+    /// (as `conservation_against_flux_balance` does for one gas).
+    #[test]
+    fn two_material_conservation_against_flux_balance() {
+        for (k, prob) in two_material_problems().iter().enumerate() {
+            let sol = prob.solve().unwrap();
+            let x_max = 1.5 * sol.max_signal_speed();
+            let (t, n) = (1.0, 400_000);
+            let dx = 2.0 * x_max / n as f64;
+            let mut got = [0.0; 3];
+            for i in 0..n {
+                let xi = -x_max + (i as f64 + 0.5) * dx;
+                let s = sol.sample(xi);
+                let u = sol.material_at(xi).conserved(&s);
+                for c in 0..3 {
+                    got[c] += u[c] * dx;
+                }
+            }
+            let (ml, mr) = (prob.left_material, prob.right_material);
+            let (ul, ur) = (ml.conserved(&prob.left), mr.conserved(&prob.right));
+            let (fl, fr) = (ml.flux(&prob.left), mr.flux(&prob.right));
+            for c in 0..3 {
+                let expected = x_max * (ul[c] + ur[c]) + t * (fl[c] - fr[c]);
+                let scale = x_max * (ul[c].abs() + ur[c].abs()) + fl[c].abs() + fr[c].abs();
+                let rel = (got[c] - expected).abs() / scale;
+                assert!(
+                    rel < 2e-5,
+                    "problem {k} component {c}: {} vs {expected}",
+                    got[c]
+                );
+            }
+        }
+    }
+
+    /// The energy accessor inverts the stiffened-gas EOS on each side.
+    #[test]
+    fn internal_energy_of_sampled_states() {
+        let sol = water_air(50.0).solve().unwrap();
+        let smax = sol.max_signal_speed();
+        for i in 0..=100 {
+            let xi = -1.1 * smax + 2.2 * smax * i as f64 / 100.0;
+            let s = sol.sample(xi);
+            let m = sol.material_at(xi);
+            let e = sol.internal_energy(xi, &s);
+            let p = (m.gamma - 1.0) * s.rho * e - m.gamma * m.p_inf;
+            assert!((p - s.p).abs() < 1e-12 * (s.p.abs() + m.gamma * m.p_inf));
+        }
+        // Undisturbed water: e = (p + gamma p_inf) / ((gamma - 1) rho).
+        let w = sol.sample(-1.1 * smax);
+        let e = sol.internal_energy(-1.1 * smax, &w);
+        assert!((e - (1e9 + 4.4 * 6e8) / (3.4 * 1000.0)).abs() < 1e-9 * e);
+    }
+
+    #[test]
+    fn two_material_rejects_vacuum_and_bad_input() {
+        let ok = |l: Primitive, ml: StiffGas, r: Primitive, mr: StiffGas| {
+            RiemannProblem::two_materials(l, ml, r, mr).solve()
+        };
+        // Water and air pulled apart faster than the waves can follow.
+        assert!(ok(prim(1000.0, -1e4, 1e5), water(), prim(1.0, 1e4, 1e5), air()).is_err());
+        // p + p_inf <= 0 is not a state; water in moderate tension is.
+        assert!(ok(prim(1000.0, 0.0, -7e8), water(), prim(1.0, 0.0, 1e5), air()).is_err());
+        let t = ok(
+            prim(1000.0, 0.0, -1e8),
+            water(),
+            prim(1000.0, 0.0, 1e5),
+            water(),
+        )
+        .unwrap();
+        assert!(t.p_star() > -1e8 && t.p_star() < 1e5);
+        // Bad materials.
+        let bad_g = StiffGas::new(1.0, 6e8);
+        assert!(ok(prim(1000.0, 0.0, 1e5), bad_g, prim(1.0, 0.0, 1e5), air()).is_err());
+        let bad_pi = StiffGas::new(4.4, -1.0);
+        assert!(ok(prim(1000.0, 0.0, 1e5), bad_pi, prim(1.0, 0.0, 1e5), air()).is_err());
     }
 }

@@ -98,13 +98,9 @@ impl Reference {
                 right,
                 ..
             } => {
-                let sol = RiemannProblem {
-                    left: (*left).into(),
-                    right: (*right).into(),
-                    gamma: *gamma,
-                }
-                .solve()
-                .ok()?;
+                let sol = RiemannProblem::new((*left).into(), (*right).into(), *gamma)
+                    .solve()
+                    .ok()?;
                 let x0 = *x0;
                 Some(Box::new(move |x| {
                     let s = sol.sample((x - x0) / t.max(1e-300));
@@ -317,11 +313,7 @@ pub fn compare<const D: usize>(
             right,
             range,
         } => {
-            let prob = RiemannProblem {
-                left: (*left).into(),
-                right: (*right).into(),
-                gamma: *gamma,
-            };
+            let prob = RiemannProblem::new((*left).into(), (*right).into(), *gamma);
             riemann_check(p, &prob, *x0, t, *range)
         }
         Reference::Sedov {

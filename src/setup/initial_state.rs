@@ -110,4 +110,24 @@ mod tests {
         let e = energy_for_pressure(&m, 1.0, 1e5).unwrap();
         assert!((e - 2.5e5).abs() < 1e-6 * 2.5e5);
     }
+
+    /// The bisection also inverts the stiffened gas (Saurel & Abgrall 1999), whose
+    /// pressure at e = 0 is -gamma p_inf: p = 1e9 Pa at rho 1000 kg/m^3 needs
+    /// e = (p + gamma p_inf) / ((gamma - 1) rho), and a pressure in tension above
+    /// -gamma p_inf is reached too.
+    #[test]
+    fn pressure_is_converted_through_the_stiffened_gas() {
+        use crate::physics::eos::{EquationOfState, StiffenedGas};
+        let m = material::builtin("water_sg").unwrap();
+        let sg = StiffenedGas::default();
+        let rho = 1000.0;
+        for p in [1e9, 1e5, 0.0, -1e8] {
+            let e = energy_for_pressure(&m, rho, p).unwrap();
+            let exact = (p + sg.gamma * sg.p_inf) / ((sg.gamma - 1.0) * rho);
+            assert!((e - exact).abs() < 1e-12 * exact, "p {p}: e {e} vs {exact}");
+            assert!((m.eos.pressure(rho, e) - p).abs() < 1e-6 * 6e8);
+        }
+        // Below -gamma p_inf no e >= 0 gives p.
+        assert!(energy_for_pressure(&m, rho, -3e9).is_none());
+    }
 }

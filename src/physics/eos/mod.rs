@@ -12,6 +12,7 @@
 //! | TNT detonation products    | [`Jwl`], eq. (2)      | `jwl.rs`           |
 //! | water (default)            | [`WaterPoly`], (7)/(8)| `water_poly.rs`    |
 //! | water (alternative)        | [`MieGruneisen`], (5)/(6) | `mie_gruneisen.rs` |
+//! | water, liquids (stiffened) | [`StiffenedGas`], Saurel & Abgrall (1999) | `stiffened_gas.rs` |
 //! | unreacted explosive        | [`Inert`], p = 0      | `inert.rs`         |
 //!
 //! Every model implements [`EquationOfState`]; the case-file registry is the enum
@@ -145,6 +146,8 @@ registry! {
     MieGruneisen in mie_gruneisen,
     /// Unreacted explosive, p = 0.
     Inert in inert,
+    /// Stiffened gas (Saurel & Abgrall 1999), a liquid model: water by default.
+    StiffenedGas in stiffened_gas,
 }
 
 impl Eos {
@@ -233,6 +236,17 @@ mod tests {
         let eos = parse("type = \"inert\"\n").unwrap();
         assert_eq!(eos, Eos::Inert(Inert {}));
 
+        let eos = parse("type = \"stiffened_gas\"\ngamma = 7.15\np_inf = 3e8\n").unwrap();
+        assert_eq!(
+            eos,
+            Eos::StiffenedGas(StiffenedGas {
+                gamma: 7.15,
+                p_inf: 3e8
+            })
+        );
+        let eos = parse("type = \"stiffened_gas\"\n").unwrap();
+        assert_eq!(eos, Eos::StiffenedGas(StiffenedGas::default()));
+
         // Nested in a case table.
         let case: Case = toml::from_str("[eos]\ntype = \"ideal_gas\"\ngamma = 1.4\n").unwrap();
         assert_eq!(case.eos, Eos::IdealGas(IdealGas::default()));
@@ -246,6 +260,7 @@ mod tests {
             "type = \"water_poly\"\nb3 = 1.0\n",
             "type = \"mie_gruneisen\"\ns4 = 0.0\n",
             "type = \"inert\"\nrho0 = 1630\n",
+            "type = \"stiffened_gas\"\npinf = 6e8\n", // the key is p_inf
         ];
         for s in bad {
             let err = parse(s).expect_err(s);
@@ -258,7 +273,7 @@ mod tests {
 
     #[test]
     fn toml_bad_tag_or_value_rejected() {
-        assert!(parse("type = \"stiffened_gas\"\n").is_err());
+        assert!(parse("type = \"van_der_waals\"\n").is_err());
         assert!(parse("gamma = 1.4\n").is_err()); // no tag
         assert!(parse("type = \"ideal_gas\"\ngamma = \"1.4\"\n").is_err());
     }
@@ -278,7 +293,7 @@ mod tests {
 
     /// Of the paper's models, the gases are the ideal gas and the detonation products (the
     /// list `is_gas` was before each model answered it), and only the inert material is
-    /// inert.
+    /// inert; the stiffened gas, added since, is a liquid.
     #[test]
     fn gases_and_inert_are_the_models_answers() {
         let paper = [
@@ -287,6 +302,8 @@ mod tests {
             ("water_poly", false, false),
             ("mie_gruneisen", false, false),
             ("inert", false, true),
+            // Not a paper model: the stiffened gas is a liquid here, not a gas.
+            ("stiffened_gas", false, false),
         ];
         for (name, gas, inert) in paper {
             let m = Eos::defaults()
