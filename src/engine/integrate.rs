@@ -330,6 +330,7 @@ impl<const D: usize> Simulation<D> {
         self.refresh_neighbours();
         let gas = self.gas_materials();
         let rho0: Vec<Option<f64>> = self.materials.iter().map(|m| m.rho0).collect();
+        let quasi_1d = self.update_geo();
         if let Some(changed) = plan.apply(
             &mut self.particles,
             &self.neighbours,
@@ -337,12 +338,13 @@ impl<const D: usize> Simulation<D> {
             &gas,
             &rho0,
             &mut self.hybrid,
+            quasi_1d.then_some(&self.geo[..]),
         ) {
             self.counters.rho_resummed += changed as u64;
             self.update_eos();
             boundary::refresh_ghosts(&mut self.particles);
         }
-        let geo = self.update_geo().then(|| scheme::GeoFactors {
+        let geo = quasi_1d.then(|| scheme::GeoFactors {
             n: self.geometry.n(),
             g: &self.geo,
         });

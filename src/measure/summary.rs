@@ -276,6 +276,15 @@ pub struct RiemannCheck {
     #[serde(deserialize_with = "nan_null")]
     pub l1_p: f64,
     pub range: [f64; 2],
+    /// Two materials: L1 of (rho, u, p) left and right of the exact contact.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l1_left: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l1_right: Option<[f64; 3]>,
+    /// Two materials: `[p_left, p_right, u_left, u_right]` of the particles of each
+    /// material nearest the contact.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact: Option<[f64; 4]>,
 }
 
 /// A blast front against the Sedov-Taylor solution.

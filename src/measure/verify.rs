@@ -4,7 +4,7 @@
 //! pressure of an underwater explosion (docs/verification.md).
 
 use crate::engine::particles::Particles;
-use crate::exact::riemann::{Primitive, RiemannProblem};
+use crate::exact::riemann::{Primitive, RiemannProblem, StiffGas};
 use crate::exact::sedov::Sedov;
 use crate::exact::taylor::{EndCondition, TaylorWave};
 use crate::measure::summary::{
@@ -12,7 +12,9 @@ use crate::measure::summary::{
 };
 use serde::{Deserialize, Serialize};
 
-/// A gas state of a Riemann problem (SI or consistent dimensionless units).
+/// A state of a Riemann problem (SI or consistent dimensionless units), with the side's
+/// own stiffened gas where the two sides differ (`gamma`, default the reference's;
+/// `p_inf` in Pa, default 0: an ideal gas).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct State {
@@ -20,15 +22,31 @@ pub struct State {
     #[serde(default)]
     pub u: f64,
     pub p: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<f64>,
+    #[serde(default)]
+    pub p_inf: f64,
+}
+
+impl State {
+    /// The side's material: its own `gamma` or the reference's `gamma`.
+    fn material(&self, gamma: Option<f64>) -> Result<StiffGas, String> {
+        match self.gamma.or(gamma) {
+            Some(g) => Ok(StiffGas::new(g, self.p_inf)),
+            None => Err("the Riemann reference needs gamma (for both sides or per side)".into()),
+        }
+    }
 }
 
 /// The exact solution a case is compared with.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Reference {
-    /// 1D Riemann problem, diaphragm at `x0`; errors measured over `range`.
+    /// 1D Riemann problem, diaphragm at `x0`; errors measured over `range`. One ideal gas
+    /// (`gamma`), or a stiffened gas per side (the states' `gamma` and `p_inf`).
     Riemann {
-        gamma: f64,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        gamma: Option<f64>,
         x0: f64,
         left: State,
         right: State,
@@ -84,6 +102,20 @@ impl From<State> for Primitive {
     }
 }
 
+/// The exact problem of a Riemann reference: one ideal gas or a stiffened gas per side.
+pub fn riemann_problem(
+    gamma: Option<f64>,
+    left: &State,
+    right: &State,
+) -> Result<RiemannProblem, String> {
+    Ok(RiemannProblem::two_materials(
+        (*left).into(),
+        left.material(gamma)?,
+        (*right).into(),
+        right.material(gamma)?,
+    ))
+}
+
 /// An exact 1D profile at a fixed time: `x -> (rho, u, p)`.
 pub type Profile = Box<dyn Fn(f64) -> (f64, f64, f64)>;
 
@@ -98,9 +130,7 @@ impl Reference {
                 right,
                 ..
             } => {
-                let sol = RiemannProblem::new((*left).into(), (*right).into(), *gamma)
-                    .solve()
-                    .ok()?;
+                let sol = riemann_problem(*gamma, left, right).ok()?.solve().ok()?;
                 let x0 = *x0;
                 Some(Box::new(move |x| {
                     let s = sol.sample((x - x0) / t.max(1e-300));
@@ -312,10 +342,10 @@ pub fn compare<const D: usize>(
             left,
             right,
             range,
-        } => {
-            let prob = RiemannProblem::new((*left).into(), (*right).into(), *gamma);
-            riemann_check(p, &prob, *x0, t, *range)
-        }
+        } => match riemann_problem(*gamma, left, right) {
+            Ok(prob) => riemann_check(p, &prob, *x0, t, *range),
+            Err(e) => error(e),
+        },
         Reference::Sedov {
             gamma,
             energy,
@@ -370,18 +400,59 @@ fn riemann_check<const D: usize>(
         m: p.m.clone(),
         rho: p.rho.clone(),
         p: p.p.clone(),
+        mat: p.mat.clone(),
         ..Default::default()
+    };
+    let two = prob.left_material != prob.right_material;
+    let sides = if two {
+        let xc = prob.solve().map(|s| x0 + s.u_star() * t).unwrap_or(x0);
+        let side = |a: f64, b: f64| {
+            riemann_l1(&q, prob, x0, t, [a.max(range[0]), b.min(range[1])])
+                .ok()
+                .map(|(r, u, p)| [r, u, p])
+        };
+        Some((
+            side(f64::NEG_INFINITY, xc),
+            side(xc, f64::INFINITY),
+            contact_states(&q, xc),
+        ))
+    } else {
+        None
     };
     match riemann_l1(&q, prob, x0, t, range) {
         Ok((er, eu, ep)) => Verification::Riemann(RiemannCheck {
-            reference: "exact Riemann solution".into(),
+            reference: if two {
+                "exact two-material Riemann solution".into()
+            } else {
+                "exact Riemann solution".into()
+            },
             l1_rho: er,
             l1_u: eu,
             l1_p: ep,
             range,
+            l1_left: sides.as_ref().and_then(|s| s.0),
+            l1_right: sides.as_ref().and_then(|s| s.1),
+            contact: sides.and_then(|s| s.2),
         }),
         Err(e) => error(e),
     }
+}
+
+/// The states on both sides of a material contact near `xc`: the pressure and velocity of
+/// the particle of each material nearest the contact (the left material is that of the
+/// leftmost particle), `[p_left, p_right, u_left, u_right]`, to show that both are
+/// continuous there.
+pub fn contact_states(p: &Particles<1>, xc: f64) -> Option<[f64; 4]> {
+    let left_mat = (0..p.n_real)
+        .min_by(|&a, &b| p.x[a][0].total_cmp(&p.x[b][0]))
+        .map(|i| p.mat[i])?;
+    let nearest = |left: bool| {
+        (0..p.n_real)
+            .filter(|&i| (p.mat[i] == left_mat) == left)
+            .min_by(|&a, &b| (p.x[a][0] - xc).abs().total_cmp(&(p.x[b][0] - xc).abs()))
+    };
+    let (l, r) = (nearest(true)?, nearest(false)?);
+    Some([p.p[l], p.p[r], p.v[l][0], p.v[r][0]])
 }
 
 /// The blast front against the Sedov-Taylor solution of energy `energy` in density `rho0`.

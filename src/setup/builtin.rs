@@ -4,6 +4,10 @@
 pub const BUILTIN: &[(&str, &str)] = &[
     ("sod", include_str!("../../cases/sod.toml")),
     ("sod-liu", include_str!("../../cases/sod-liu.toml")),
+    (
+        "water-air-tube",
+        include_str!("../../cases/water-air-tube.toml"),
+    ),
     ("sedov1d", include_str!("../../cases/sedov1d.toml")),
     ("sedov2d", include_str!("../../cases/sedov2d.toml")),
     ("sedov3d", include_str!("../../cases/sedov3d.toml")),

@@ -136,6 +136,28 @@ pub fn hybrid_targets<const D: usize>(
 
 /// Applies [`hybrid_targets`]: the summation density in the interior, at least the
 /// summation density at interfaces. Returns how many densities were changed.
+/// The floor of [`DensityPlan::Floor`] for every real particle: the summation density
+/// over its own material (physical: the planar sum divided by the quasi-1D factor `g`),
+/// capped at `cap[material]`, as `(floor, false)` for [`apply_hybrid`] (a floor only).
+pub fn floor_targets<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    cap: &[f64],
+    mode: PairKernel,
+    geo: Option<&[f64]>,
+) -> Vec<(f64, bool)> {
+    (0..p.n_real)
+        .into_par_iter()
+        .with_min_len(128)
+        .map(|i| {
+            let g = geo.map_or(1.0, |g| g[i]);
+            let sum = same_material_sums(p, nl, i, mode).0 / g;
+            let c = cap.get(p.mat[i] as usize).copied().unwrap_or(f64::INFINITY);
+            (sum.min(c), false)
+        })
+        .collect()
+}
+
 pub fn apply_hybrid(rho: &mut [f64], targets: &[(f64, bool)]) -> usize {
     let mut count = 0;
     for (r, &(sum, interior)) in rho.iter_mut().zip(targets) {
@@ -186,6 +208,14 @@ pub enum DensityPlan {
     /// [`hybrid_targets`] and again after the closing kick ([`DensityMode::Hybrid`]; with
     /// `gas_number` the gases take their number density, [`DensityMode::GasNumber`]).
     Hybrid { gas_number: bool },
+    /// The Riemann scheme's density: the continuity density, never below the summation
+    /// density over the particle's own material (for a liquid capped at its reference
+    /// density, as in [`DensityMode::Hybrid`]). The floor acts only where the integrated
+    /// density has drifted below what the particles' spacing says, which happens in the
+    /// strong expansion of detonation products: there the continuity rate's weights grow
+    /// as the neighbours' densities fall, and a few particles run to zero density within a
+    /// few steps while their neighbours still fill the kernel.
+    Floor,
 }
 
 impl DensityPlan {
@@ -205,7 +235,7 @@ impl DensityPlan {
     /// Whether the closing kick is followed by the hybrid bound ([`apply_hybrid`] with the
     /// targets of the evaluation), so that it does not undo it.
     pub fn bounds_after_kick(self) -> bool {
-        matches!(self, DensityPlan::Hybrid { .. })
+        matches!(self, DensityPlan::Hybrid { .. } | DensityPlan::Floor)
     }
 
     /// The kernel-sum density of this plan at the current positions (real particles; the
@@ -222,9 +252,20 @@ impl DensityPlan {
         gas: &[bool],
         rho0: &[Option<f64>],
         targets: &mut Vec<(f64, bool)>,
+        geo: Option<&[f64]>,
     ) -> Option<usize> {
         match self {
             DensityPlan::Continuity => None,
+            DensityPlan::Floor => {
+                let cap: Vec<f64> = gas
+                    .iter()
+                    .zip(rho0)
+                    .map(|(&g, r)| if g { f64::INFINITY } else { r.unwrap_or(f64::INFINITY) })
+                    .collect();
+                *targets = floor_targets(p, nl, &cap, pair, geo);
+                let n = p.n_real;
+                Some(apply_hybrid(&mut p.rho[..n], targets))
+            }
             DensityPlan::Hybrid { gas_number } => {
                 let cap: Vec<f64> = gas
                     .iter()

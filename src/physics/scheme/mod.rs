@@ -207,6 +207,9 @@ impl SchemeParams {
     /// far) and in the closing kick that follows it: the one place that reads
     /// [`SchemeParams::density`] and [`SchemeParams::reinit_every`] for the time loop.
     pub fn density_plan(&self, step: u64) -> DensityPlan {
+        if self.kind == SchemeKind::Riemann {
+            return DensityPlan::Floor;
+        }
         match self.density {
             DensityMode::Summation | DensityMode::Number => DensityPlan::Sum(self.density),
             DensityMode::Hybrid => DensityPlan::Hybrid { gas_number: false },

@@ -71,7 +71,13 @@ pub fn limit(a: f64, b: f64, limiter: Limiter) -> f64 {
 /// state `(p_r, u_r, z_r)`, with `z = rho c` the acoustic impedances (Pa s/m): the
 /// linearised Riemann solution (Toro 2009, section 9.3; Parshikov & Medin 2002, eq. 12),
 /// each impedance raised to the shock impedance `rho (c + s du)` in compression
-/// (`du = u_l - u_r > 0`; Dukowicz 1985). Returns `(p*, u*)`.
+/// (`du = u_l - u_r > 0`; Dukowicz 1985) and never below the strong-shock impedance of
+/// the pressure jump, `sqrt(s rho |p_l - p_r|)` (the Rankine-Hugoniot mass flux of a
+/// strong shock of that pressure into the side's state, `W^2 = rho (gamma + 1)/2 dp`,
+/// Toro 2009 eq. 4.20, with `s` for `(gamma + 1)/2`): a side of vanishing sound speed
+/// (expanded products, gas beside a charge) then takes a pressure jump as a shock, not as
+/// an impedance near zero that would give it an interface velocity `dp / (rho c)` without
+/// bound. Returns `(p*, u*)`.
 #[inline(always)]
 pub fn acoustic_star(
     p_l: f64,
@@ -84,8 +90,9 @@ pub fn acoustic_star(
 ) -> (f64, f64) {
     let du = u_l - u_r;
     let w = slope * du.max(0.0);
-    let z_l = rc_l.0 * (rc_l.1 + w);
-    let z_r = rc_r.0 * (rc_r.1 + w);
+    let sdp = slope * (p_l - p_r).abs();
+    let z_l = (rc_l.0 * (rc_l.1 + w)).max((sdp * rc_l.0).sqrt());
+    let z_r = (rc_r.0 * (rc_r.1 + w)).max((sdp * rc_r.0).sqrt());
     let zs = z_l + z_r;
     if !(zs > 0.0) {
         // two particles without sound speed (inert, unreacted): no interaction beyond the mean
@@ -122,6 +129,10 @@ pub fn gradients<const D: usize>(
         .for_each(|(i, g)| {
             let xi = p.x[i];
             let ihi = 1.0 / p.h[i];
+            // the kernel's moment matrix M = -sum_j V_j dx dx^T g (exact gradients of linear
+            // fields: grad f = M^-1 sum_j V_j (f_j - f_i) grad_i W_ij, Bonet & Lok 1999), which
+            // also holds where the kernel is cut by an interface or a free surface
+            let mut mm = [[0.0; D]; D];
             for &j in nl.of(i) {
                 let j = j as usize;
                 if p.mat[j] != p.mat[i] {
@@ -137,9 +148,12 @@ pub fn gradients<const D: usize>(
                 let gw = pair_grad::<D>(r, ihi, p.h[i], p.h[j], prm.pair_kernel);
                 let rhoj = p.rho[j] * geo.map_or(1.0, |f| f.g[j]);
                 let w = p.m[j] / rhoj * gw; // grad_i W_ij = dx * gw
-                let dp = p.p[j] - p.p[i];
+                let dp = pressure(p, prm, j) - pressure(p, prm, i);
                 for k in 0..D {
                     g[k] += w * dp * dx[k];
+                    for l in 0..D {
+                        mm[k][l] -= w * dx[k] * dx[l];
+                    }
                 }
                 for a in 0..D {
                     let dv = p.v[j][a] - p.v[i][a];
@@ -148,7 +162,71 @@ pub fn gradients<const D: usize>(
                     }
                 }
             }
+            match invert(mm) {
+                Some(inv) => {
+                    for row in 0..=D {
+                        // row 0: grad p; rows 1..=D: grad v_a (each a D-vector)
+                        let o = if row == 0 { 0 } else { D + (row - 1) * D };
+                        let raw: [f64; D] = std::array::from_fn(|k| g[o + k]);
+                        for k in 0..D {
+                            g[o + k] = (0..D).map(|l| inv[k][l] * raw[l]).sum();
+                        }
+                    }
+                }
+                None => g.iter_mut().for_each(|x| *x = 0.0),
+            }
         });
+}
+
+/// Inverse of a small symmetric positive matrix by Gauss-Jordan elimination with partial
+/// pivoting; `None` when it is (nearly) singular (a particle with too few neighbours of
+/// its own material to fix a gradient in every direction).
+fn invert<const D: usize>(m: [[f64; D]; D]) -> Option<[[f64; D]; D]> {
+    let mut a = m;
+    let mut inv = [[0.0; D]; D];
+    for (k, row) in inv.iter_mut().enumerate() {
+        row[k] = 1.0;
+    }
+    let scale = (0..D).map(|k| m[k][k].abs()).fold(0.0, f64::max);
+    if !(scale > 0.0) {
+        return None;
+    }
+    for c in 0..D {
+        let piv = (c..D).max_by(|&x, &y| a[x][c].abs().total_cmp(&a[y][c].abs()))?;
+        if a[piv][c].abs() < 1e-6 * scale {
+            return None;
+        }
+        a.swap(c, piv);
+        inv.swap(c, piv);
+        let d = 1.0 / a[c][c];
+        for k in 0..D {
+            a[c][k] *= d;
+            inv[c][k] *= d;
+        }
+        for r in 0..D {
+            if r != c {
+                let f = a[r][c];
+                for k in 0..D {
+                    a[r][k] -= f * a[c][k];
+                    inv[r][k] -= f * inv[c][k];
+                }
+            }
+        }
+    }
+    Some(inv)
+}
+
+/// The pressure that particle `k` brings to its pairs: its EOS pressure, but never below
+/// zero for a gas (a gas cannot pull; a negative value only comes from an internal energy
+/// predicted below zero in a violent expansion, which the step then clips, and it must not
+/// enter the interface state, where it would act as tension and as a pressure jump).
+#[inline(always)]
+fn pressure<const D: usize>(p: &Particles<D>, prm: &SchemeParams, k: usize) -> f64 {
+    if prm.is_gas(p.mat[k]) {
+        p.p[k].max(0.0)
+    } else {
+        p.p[k]
+    }
 }
 
 /// Computes the rates of every real particle with the Riemann pair interaction.
@@ -206,11 +284,11 @@ fn rates_of<const D: usize>(
     let gi = geo.map_or(1.0, |g| g.g[i]);
     let rhoi = p.rho[i] * gi; // planar density (= rho unless quasi-1D geometry)
     let rci = (p.rho[i], p.c[i]);
-    let pi = p.p[i];
     let gas_i = prm.is_gas(p.mat[i]);
+    let pi = pressure(p, prm, i);
     let mati = p.mat[i];
     let mut acc = Rates::<D>::default();
-    let mut sum_rho = 0.0; // sum_j (m_j/rho_j) 2 (u_i - u*) |grad W|
+    let mut sum_rho = 0.0; // sum_j 2 m_j S_ij (u_i - u*) |grad W|
     let mut sum_div = 0.0; // sum_j (m_j/rho_j) (u_i - u_j) |grad W|
     let mut de = 0.0;
     let mut vrel2 = 0.0;
@@ -235,7 +313,7 @@ fn rates_of<const D: usize>(
         let vj = &p.v[j];
         let ui = dot(&vi, &e);
         let uj = dot(vj, &e);
-        let pj = p.p[j];
+        let pj = pressure(p, prm, j);
         // limited reconstruction to the midpoint
         let (p_l, u_l, p_r, u_r) = if p.mat[j] == mati {
             // the pair's difference `c` against each particle's difference on its far side
@@ -252,10 +330,22 @@ fn rates_of<const D: usize>(
                 uj - 0.5 * lim(duj, du_c),
             )
         } else {
-            // across a material interface first order: the light side's state decides p*
-            // (impedance weights), and a slope through the jump would hand it the heavy
-            // side's pressure
-            (pi, ui, pj, uj)
+            // across a material interface the pressure is taken first order (the light side's
+            // state decides p* by the impedance weights, and a slope through the jump would
+            // hand it the heavy side's pressure); the velocity, continuous across a contact,
+            // is reconstructed with each side's own (same-material) gradient: the heavy side
+            // sets u*, and without its slope u* = u_heavy, so that its interface pairs would
+            // give it no volume change at all (a products particle beside air would expand
+            // only through its products neighbours, like a particle at a free surface)
+            let (_, dui) = projected(grads, i, &d, &e);
+            let (_, duj) = projected(grads, j, &d, &e);
+            let du_c = uj - ui;
+            let (ext_i, ext_j) = if p.rho[i] * p.c[i] >= p.rho[j] * p.c[j] {
+                (0.5 * dui, 0.5 * limit(duj, du_c, prm.limiter))
+            } else {
+                (0.5 * limit(dui, du_c, prm.limiter), 0.5 * duj)
+            };
+            (pi, ui + ext_i, pj, uj - ext_j)
         };
         let (mut ps, us) =
             acoustic_star(p_l, u_l, rci, p_r, u_r, (p.rho[j], p.c[j]), prm.shock_slope);
@@ -270,14 +360,21 @@ fn rates_of<const D: usize>(
         ps = ps.max(floor);
         let rhoj = p.rho[j] * geo.map_or(1.0, |g| g.g[j]);
         let mj = p.m[j];
-        let f = 2.0 * mj * ps / (rhoi * rhoj) * gw;
+        // the pair's symmetric weight S_ij (see the module doc)
+        let s_ij = if p.mat[j] == mati {
+            let m = 0.5 * (rhoi + rhoj);
+            1.0 / (m * m)
+        } else {
+            1.0 / (rhoi * rhoj)
+        };
+        let w = 2.0 * mj * s_ij * gw;
+        let f = w * ps;
         for k in 0..D {
             acc.dv[k] -= f * e[k];
         }
-        let vol = mj / rhoj * gw;
         de += f * (ui - us);
-        sum_rho += 2.0 * vol * (ui - us);
-        sum_div += vol * (ui - uj);
+        sum_rho += w * (ui - us);
+        sum_div += mj / rhoj * gw * (ui - uj);
         let approach = ui - uj;
         if approach > acc.mu_max {
             acc.mu_max = approach;
@@ -295,8 +392,8 @@ fn rates_of<const D: usize>(
     acc.de = de;
     acc.v_rel_max = vrel2.sqrt();
     acc.divv = -sum_div;
-    acc.drho = rhoi * sum_rho;
-    acc.dln_rho_planar = sum_rho;
+    acc.drho = rhoi * rhoi * sum_rho;
+    acc.dln_rho_planar = rhoi * sum_rho;
     if let Some(g) = geo {
         // geometric source terms (docs/equations.md), as in the standard scheme
         let r = xi[0];
