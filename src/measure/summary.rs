@@ -344,6 +344,9 @@ mod tests {
                 l1_u: f64::NAN,
                 l1_p: 0.3,
                 range: [0.0, 1.0],
+                l1_left: Some([1.0, 2.0, 3.0]),
+                l1_right: None,
+                contact: Some([1.0, 2.0, 3.0, 4.0]),
             }),
             Verification::Error { error: "e".into() },
             Verification::Cole(ColeCheck {

@@ -410,11 +410,12 @@ fn riemann_check<const D: usize>(
             riemann_l1(&q, prob, x0, t, [a.max(range[0]), b.min(range[1])])
                 .ok()
                 .map(|(r, u, p)| [r, u, p])
+                .filter(|v| v.iter().all(|x| x.is_finite()))
         };
         Some((
             side(f64::NEG_INFINITY, xc),
             side(xc, f64::INFINITY),
-            contact_states(&q, xc),
+            contact_states(&q, xc).filter(|v| v.iter().all(|x| x.is_finite())),
         ))
     } else {
         None
