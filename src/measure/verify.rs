@@ -404,21 +404,24 @@ fn riemann_check<const D: usize>(
         ..Default::default()
     };
     let two = prob.left_material != prob.right_material;
-    let sides = if two {
-        let xc = prob.solve().map(|s| x0 + s.u_star() * t).unwrap_or(x0);
-        let side = |a: f64, b: f64| {
-            riemann_l1(&q, prob, x0, t, [a.max(range[0]), b.min(range[1])])
-                .ok()
-                .map(|(r, u, p)| [r, u, p])
-                .filter(|v| v.iter().all(|x| x.is_finite()))
-        };
-        Some((
-            side(f64::NEG_INFINITY, xc),
-            side(xc, f64::INFINITY),
-            contact_states(&q, xc).filter(|v| v.iter().all(|x| x.is_finite())),
-        ))
-    } else {
-        None
+    let sides = match (two, prob.solve()) {
+        (true, Ok(sol)) => {
+            let xc = x0 + sol.u_star() * t;
+            let left_mat = (0..q.n_real)
+                .min_by(|&a, &b| q.x[a][0].total_cmp(&q.x[b][0]))
+                .map(|i| q.mat[i]);
+            let side = |left: bool| {
+                material_l1(&q, &sol, x0, t, range, |m| (Some(m) == left_mat) == left)
+                    .map(|(r, u, p)| [r, u, p])
+                    .filter(|v| v.iter().all(|x| x.is_finite()))
+            };
+            Some((
+                side(true),
+                side(false),
+                contact_states(&q, xc).filter(|v| v.iter().all(|x| x.is_finite())),
+            ))
+        }
+        _ => None,
     };
     match riemann_l1(&q, prob, x0, t, range) {
         Ok((er, eu, ep)) => Verification::Riemann(RiemannCheck {
@@ -437,6 +440,38 @@ fn riemann_check<const D: usize>(
         }),
         Err(e) => error(e),
     }
+}
+
+/// L1 errors `(rho, u, p)` as [`riemann_l1`] over the particles of the materials that
+/// `side` selects, each compared with the exact state of its own side of the contact: a
+/// particle found beyond the exact contact takes its side's star state (a particle a
+/// fraction of a spacing off the contact is not counted as a density error of 1000:1).
+pub fn material_l1(
+    p: &Particles<1>,
+    sol: &crate::exact::riemann::RiemannSolution,
+    x0: f64,
+    t: f64,
+    range: [f64; 2],
+    side: impl Fn(u16) -> bool,
+) -> Option<(f64, f64, f64)> {
+    let left = side(p.mat[(0..p.n_real).min_by(|&a, &b| p.x[a][0].total_cmp(&p.x[b][0]))?]);
+    let us = sol.u_star();
+    let (mut er, mut eu, mut ep, mut vol) = (0.0, 0.0, 0.0, 0.0);
+    for i in 0..p.n_real {
+        let x = p.x[i][0];
+        if x < range[0] || x > range[1] || !side(p.mat[i]) {
+            continue;
+        }
+        let xi = (x - x0) / t;
+        let xi = if left { xi.min(us) } else { xi.max(us + 1e-9 * us.abs().max(1.0)) };
+        let ex = sol.sample(xi);
+        let v = p.m[i] / p.rho[i];
+        er += (p.rho[i] - ex.rho).abs() * v;
+        eu += (p.v[i][0] - ex.u).abs() * v;
+        ep += (p.p[i] - ex.p).abs() * v;
+        vol += v;
+    }
+    (vol > 0.0).then(|| (er / vol, eu / vol, ep / vol))
 }
 
 /// The states on both sides of a material contact near `xc`: the pressure and velocity of

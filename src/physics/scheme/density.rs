@@ -136,9 +136,15 @@ pub fn hybrid_targets<const D: usize>(
 
 /// Applies [`hybrid_targets`]: the summation density in the interior, at least the
 /// summation density at interfaces. Returns how many densities were changed.
-/// The floor of [`DensityPlan::Floor`] for every real particle: the summation density
-/// over its own material (physical: the planar sum divided by the quasi-1D factor `g`),
-/// capped at `cap[material]`, as `(floor, false)` for [`apply_hybrid`] (a floor only).
+/// The floor of [`DensityPlan::Floor`] for every real particle: where all of its
+/// neighbours are of its own material, its summation density (eq. (9) over them; in
+/// quasi-1D geometry the planar sum divided by the factor `g`), capped at `cap[material]`;
+/// at a material interface none (0). Returned as `(floor, false)` for [`apply_hybrid`]
+/// (a floor only). At an interface the summation misjudges the density (the kernel sees
+/// part of the particle's material only, and `h`, set by the neighbour count over every
+/// material, can be far below the particle's own spacing, so that the self term inflates
+/// it: on the water-air tube the water particle at the contact was lifted from 806 to
+/// 839 kg/m^3 and the first air particles to 2-3 times the contact pressure).
 pub fn floor_targets<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
@@ -150,9 +156,13 @@ pub fn floor_targets<const D: usize>(
         .into_par_iter()
         .with_min_len(128)
         .map(|i| {
+            let mi = p.mat[i];
+            if nl.of(i).iter().any(|&j| p.mat[j as usize] != mi) {
+                return (0.0, false);
+            }
             let g = geo.map_or(1.0, |g| g[i]);
             let sum = same_material_sums(p, nl, i, mode).0 / g;
-            let c = cap.get(p.mat[i] as usize).copied().unwrap_or(f64::INFINITY);
+            let c = cap.get(mi as usize).copied().unwrap_or(f64::INFINITY);
             (sum.min(c), false)
         })
         .collect()
@@ -209,12 +219,12 @@ pub enum DensityPlan {
     /// `gas_number` the gases take their number density, [`DensityMode::GasNumber`]).
     Hybrid { gas_number: bool },
     /// The Riemann scheme's density: the continuity density, never below the summation
-    /// density over the particle's own material (for a liquid capped at its reference
-    /// density, as in [`DensityMode::Hybrid`]). The floor acts only where the integrated
-    /// density has drifted below what the particles' spacing says, which happens in the
-    /// strong expansion of detonation products: there the continuity rate's weights grow
-    /// as the neighbours' densities fall, and a few particles run to zero density within a
-    /// few steps while their neighbours still fill the kernel.
+    /// density over the particle's own material where all of its neighbours are of that
+    /// material ([`floor_targets`]; for a liquid capped at its reference density). The
+    /// floor catches the integrated density where it has drifted below what the particles'
+    /// spacing says, which happens in the strong expansion of detonation products: there
+    /// pairs of particles ran to zero density (1e-9 kg/m^3) within a few steps while their
+    /// neighbours kept 1-10 kg/m^3, and the step collapsed (docs/multimaterial.md).
     Floor,
 }
 
