@@ -335,8 +335,10 @@ impl<const D: usize> Simulation<D> {
             &mut self.particles,
             &self.neighbours,
             self.scheme.pair_kernel,
-            &gas,
-            &rho0,
+            scheme::DensityMaterials {
+                gas: &gas,
+                rho0: &rho0,
+            },
             &mut self.hybrid,
             quasi_1d.then_some(&self.geo[..]),
         ) {

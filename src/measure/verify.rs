@@ -463,7 +463,11 @@ pub fn material_l1(
             continue;
         }
         let xi = (x - x0) / t;
-        let xi = if left { xi.min(us) } else { xi.max(us + 1e-9 * us.abs().max(1.0)) };
+        let xi = if left {
+            xi.min(us)
+        } else {
+            xi.max(us + 1e-9 * us.abs().max(1.0))
+        };
         let ex = sol.sample(xi);
         let v = p.m[i] / p.rho[i];
         er += (p.rho[i] - ex.rho).abs() * v;

@@ -23,6 +23,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "undex-sphere",
         include_str!("../../cases/undex-sphere.toml"),
     ),
+    (
+        "free-air-sphere",
+        include_str!("../../cases/free-air-sphere.toml"),
+    ),
     ("chamber-air", include_str!("../../cases/chamber-air.toml")),
     (
         "chamber-contact",

@@ -201,6 +201,14 @@ pub fn shepard_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList,
 
 /// How the density is updated in one evaluation and the closing kick of its step, as
 /// decided by [`super::SchemeParams::density_plan`]; the time loop follows it.
+/// What the density plans need of each material: whether it is a gas, and its
+/// reference density.
+#[derive(Debug, Clone, Copy)]
+pub struct DensityMaterials<'a> {
+    pub gas: &'a [bool],
+    pub rho0: &'a [Option<f64>],
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DensityPlan {
     /// Integrated by the continuity equation, eq. (17a), only.
@@ -250,27 +258,34 @@ impl DensityPlan {
 
     /// The kernel-sum density of this plan at the current positions (real particles; the
     /// neighbour lists built). The hybrid targets are written into `targets`; a material
-    /// is a gas where `gas[mat]`, and a liquid or solid gets its reference density
-    /// `rho0[mat]` (infinite when unknown) as the cap of its floor. Returns `None` when the
-    /// plan computes no density here (the state is unchanged), else how many densities the
-    /// hybrid bound changed (0 for the other plans).
+    /// is a gas where `mats.gas[mat]`, and a liquid or solid gets its reference density
+    /// `mats.rho0[mat]` (infinite when unknown) as the cap of its floor; `geo` holds the
+    /// quasi-1D factors `g` (planar density `g rho`) where the geometry is not planar.
+    /// Returns `None` when the plan computes no density here (the state is unchanged), else
+    /// how many densities the hybrid bound or the floor changed (0 for the other plans).
     pub fn apply<const D: usize>(
         self,
         p: &mut Particles<D>,
         nl: &NeighbourList,
         pair: PairKernel,
-        gas: &[bool],
-        rho0: &[Option<f64>],
+        mats: DensityMaterials,
         targets: &mut Vec<(f64, bool)>,
         geo: Option<&[f64]>,
     ) -> Option<usize> {
+        let (gas, rho0) = (mats.gas, mats.rho0);
         match self {
             DensityPlan::Continuity => None,
             DensityPlan::Floor => {
                 let cap: Vec<f64> = gas
                     .iter()
                     .zip(rho0)
-                    .map(|(&g, r)| if g { f64::INFINITY } else { r.unwrap_or(f64::INFINITY) })
+                    .map(|(&g, r)| {
+                        if g {
+                            f64::INFINITY
+                        } else {
+                            r.unwrap_or(f64::INFINITY)
+                        }
+                    })
                     .collect();
                 *targets = floor_targets(p, nl, &cap, pair, geo);
                 let n = p.n_real;

@@ -44,7 +44,7 @@ mod tests;
 pub use crate::physics::detonation::UnburntModel;
 pub use density::{
     apply_hybrid, hybrid_targets, number_density, shepard_density, sum_density, summation_density,
-    DensityPlan,
+    DensityMaterials, DensityPlan,
 };
 pub use geometry::{GeoFactors, Geometry};
 pub use options::{

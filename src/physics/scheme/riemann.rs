@@ -105,7 +105,7 @@ pub fn acoustic_star(
 
 /// Per-particle gradients for the reconstruction, packed in `out` as `D` components of
 /// `grad p` followed by the `D x D` matrix `dv_a/dx_k` (row `a`), for every particle of
-/// the store (zero for fixed particles and ghosts), over the neighbours of the same
+/// the store (ghosts: their source's, mirrored; zero for fixed particles), over the neighbours of the same
 /// material (a reconstruction never reaches across an interface). The SPH gradient
 /// `grad f_i = sum_j (m_j/rho_j) (f_j - f_i) grad_i W_ij` (eq. (11) of the paper with the
 /// difference form, exact for constant `f`), with planar densities in quasi-1D geometry.
@@ -176,6 +176,35 @@ pub fn gradients<const D: usize>(
                 None => g.iter_mut().for_each(|x| *x = 0.0),
             }
         });
+    mirror_to_ghosts(p, out);
+}
+
+/// The ghosts' gradients: their source's, mirrored in every axis across which the ghost
+/// is reflected (`grad p`: the normal component reversed; `dv_a/dx_b` times `s_a s_b`,
+/// `s = -1` on a reflected axis, the rule of a mirrored velocity; for a no-slip face,
+/// whose ghosts carry `-v`, this is only approximate). With the mirrored gradients a pair
+/// of a particle and a ghost is the mirror image of the pair of their sources, so that a
+/// symmetry plane conserves energy as the pairs inside do.
+fn mirror_to_ghosts<const D: usize>(p: &Particles<D>, out: &mut [f64]) {
+    let stride = D + D * D;
+    for gi in p.n_fixed_end..p.len() {
+        let s = p.src[gi] as usize;
+        let sign: [f64; D] = std::array::from_fn(|k| {
+            let (a, b) = (p.x[gi][k], p.x[s][k]);
+            if (a - b).abs() > 1e-12 * (a.abs() + b.abs()) {
+                -1.0
+            } else {
+                1.0
+            }
+        });
+        for k in 0..D {
+            out[gi * stride + k] = sign[k] * out[s * stride + k];
+            for b in 0..D {
+                out[gi * stride + D + k * D + b] =
+                    sign[k] * sign[b] * out[s * stride + D + k * D + b];
+            }
+        }
+    }
 }
 
 /// Inverse of a small symmetric positive matrix by Gauss-Jordan elimination with partial

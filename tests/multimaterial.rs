@@ -1,0 +1,192 @@
+//! Multi-material interfaces with the Riemann scheme (`scheme.kind = "riemann"`,
+//! docs/multimaterial.md): a two-material shock tube against its exact solution, contacts
+//! of 1000:1 density at one pressure, and a TNT charge in free air (conservation).
+
+use blastsph::exact::riemann::{Primitive, RiemannProblem, StiffGas};
+use blastsph::job::run::{run, RunOptions, RunReport};
+use blastsph::measure::summary::Verification;
+use blastsph::setup::case::CaseSource;
+
+/// Runs a case (built-in name, or TOML text when `text` is given) of dimension `D` quietly
+/// into a temporary folder; the run must complete.
+fn run_case<const D: usize>(case: &str, text: Option<&str>, set: &[&str]) -> RunReport<D> {
+    let src = match text {
+        Some(t) => CaseSource {
+            file: case.to_string(),
+            text: t.to_string(),
+        },
+        None => CaseSource::resolve(case).unwrap(),
+    };
+    let sets: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let c = src.parse(&sets).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let opts = RunOptions {
+        out: dir.path().to_path_buf(),
+        quiet: true,
+        snapshots: false,
+        plots: false,
+    };
+    let r = run(src.build::<D>(&c).unwrap(), &opts).unwrap();
+    assert!(r.error.is_none(), "{case}: {:?}", r.error);
+    r
+}
+
+/// The water-air tube (water, stiffened gas, at 1 GPa against air at 50 kg/m^3, and the
+/// harder 1000:1 variant with air at 1 kg/m^3) against the exact two-material Riemann
+/// solution written in the project: L1 of density, velocity and pressure per material,
+/// relative to the exact star state; pressure and velocity continuous across the contact
+/// and near the exact star values; energy conserved.
+#[test]
+fn water_air_tube_matches_the_two_material_exact_solution() {
+    let water = StiffGas::new(4.4, 6.0e8);
+    let air = StiffGas::ideal(1.4);
+    for rho_air in [50.0, 1.0] {
+        let r = run_case::<1>(
+            "water-air-tube",
+            None,
+            &[
+                &format!("regions.1.rho={rho_air}"),
+                &format!("reference.right.rho={rho_air}"),
+            ],
+        );
+        let sol = RiemannProblem::two_materials(
+            Primitive::new(1000.0, 0.0, 1e9),
+            water,
+            Primitive::new(rho_air, 0.0, 1e5),
+            air,
+        )
+        .solve()
+        .unwrap();
+        let (ps, us) = (sol.p_star(), sol.u_star());
+        let rho_air_star = sol.rho_star_right();
+        let Some(Verification::Riemann(v)) = &r.summary.verification else {
+            panic!("no Riemann verification: {:?}", r.summary.verification);
+        };
+        let (wl, ar, contact) = (v.l1_left.unwrap(), v.l1_right.unwrap(), v.contact.unwrap());
+        println!(
+            "water-air tube, air {rho_air} kg/m^3: p* = {ps:.4e}, u* = {us:.2}; L1 water \
+             {wl:?}, air {ar:?}; contact p {:.4e} | {:.4e}, u {:.2} | {:.2}; drift {:.1e}",
+            contact[0], contact[1], contact[2], contact[3], r.summary.energy_drift
+        );
+        // water: density within 0.5 % of 1000, velocity 3 % of u*, pressure 1 % of 1 GPa
+        assert!(
+            wl[0] < 5.0 && wl[1] < 0.03 * us && wl[2] < 1e7,
+            "water L1 {wl:?}"
+        );
+        // air: density 3 % of its star density, velocity 2 % of u*, pressure 3 % of p*
+        assert!(
+            ar[0] < 0.03 * rho_air_star && ar[1] < 0.02 * us && ar[2] < 0.03 * ps,
+            "air L1 {ar:?} (rho* {rho_air_star})"
+        );
+        // continuous across the contact, and near the exact interface state
+        assert!((contact[0] - contact[1]).abs() < 0.1 * ps, "{contact:?}");
+        assert!((contact[2] - contact[3]).abs() < 0.01 * us, "{contact:?}");
+        for k in 0..2 {
+            assert!((contact[k] - ps).abs() < 0.25 * ps, "contact p {contact:?}");
+            assert!(
+                (contact[2 + k] - us).abs() < 0.02 * us,
+                "contact u {contact:?}"
+            );
+        }
+        assert!(r.summary.energy_drift.abs() < 1e-4);
+    }
+}
+
+/// A contact of 1000:1 density at one pressure (both ideal gases, equal spacing) in 1D and
+/// 2D: after 100 sound-crossing times of a smoothing length of the light side, every
+/// particle is still at rest to 1e-3 of the light side's sound speed.
+#[test]
+fn contact_of_1000_to_1_density_stays_at_rest() {
+    let c_light = (1.4f64 * 1e5).sqrt();
+    let case = |dim: usize| {
+        let (box_max, split, faces) = if dim == 1 {
+            (
+                "[1.0]",
+                ("[0.0]", "[0.5]", "[0.5]", "[1.0]"),
+                r#"{ x_min = "symmetry", x_max = "symmetry" }"#,
+            )
+        } else {
+            (
+                "[0.4, 0.2]",
+                ("[0.0, 0.0]", "[0.2, 0.2]", "[0.2, 0.0]", "[0.4, 0.2]"),
+                r#"{ x_min = "symmetry", x_max = "symmetry", y_min = "symmetry", y_max = "symmetry" }"#,
+            )
+        };
+        let min = if dim == 1 { "[0.0]" } else { "[0.0, 0.0]" };
+        let spacing = if dim == 1 { 0.005 } else { 0.01 };
+        // 100 h / c of the light side, h = 1.3 spacing
+        let end = 100.0 * 1.3 * spacing / c_light;
+        format!(
+            r#"name = "contact"
+dimension = {dim}
+[domain]
+min = {min}
+max = {box_max}
+faces = {faces}
+[time]
+end = {end}
+[scheme]
+kind = "riemann"
+[particles]
+spacing = {spacing}
+[materials.heavy]
+eos = {{ type = "ideal_gas", gamma = 1.4 }}
+[materials.light]
+eos = {{ type = "ideal_gas", gamma = 1.4 }}
+[[regions]]
+name = "heavy"
+material = "heavy"
+shape = {{ type = "box", min = {}, max = {} }}
+rho = 1000.0
+p = 1e5
+[[regions]]
+name = "light"
+material = "light"
+shape = {{ type = "box", min = {}, max = {} }}
+rho = 1.0
+p = 1e5
+"#,
+            split.0, split.1, split.2, split.3
+        )
+    };
+    let vmax1 = {
+        let r = run_case::<1>("contact-1d", Some(&case(1)), &[]);
+        let p = &r.sim.particles;
+        (0..p.n_real).map(|i| p.v[i][0].abs()).fold(0.0, f64::max)
+    };
+    let vmax2 = {
+        let r = run_case::<2>("contact-2d", Some(&case(2)), &[]);
+        let p = &r.sim.particles;
+        (0..p.n_real)
+            .map(|i| p.v[i][0].hypot(p.v[i][1]))
+            .fold(0.0, f64::max)
+    };
+    println!(
+        "1000:1 contact: max |v|/c_light = {:.1e} (1D), {:.1e} (2D)",
+        vmax1 / c_light,
+        vmax2 / c_light
+    );
+    assert!(vmax1 < 1e-3 * c_light && vmax2 < 1e-3 * c_light);
+}
+
+/// The free-air sphere (1 kg TNT in air, quasi-1D spherical) through the detonation and
+/// the first 60 us of the blast (the charge's energy handed to the air across a 1630:1
+/// interface): it runs, and total energy is conserved to 0.5 %.
+#[test]
+fn tnt_sphere_in_free_air_runs_and_conserves_energy() {
+    let r = run_case::<1>("free-air-sphere", None, &["time.end=6e-5"]);
+    let drift = r.summary.energy_drift;
+    println!(
+        "free-air sphere to 60 us: energy drift {drift:.2e}, {} steps",
+        r.summary.steps
+    );
+    assert!(drift.abs() < 0.005, "energy drift {drift}");
+    // the air has been set moving: a shock beyond the charge radius
+    let p = &r.sim.particles;
+    let air = p.mat.iter().copied().max().unwrap();
+    let r_shock = (0..p.n_real)
+        .filter(|&i| p.mat[i] == air && p.p[i] > 2.0 * 101325.0)
+        .map(|i| p.x[i][0])
+        .fold(0.0, f64::max);
+    assert!(r_shock > 3.0 * 0.0527, "shock at {r_shock} m");
+}
