@@ -49,7 +49,18 @@ pub(crate) fn write<const D: usize>(
                 )
             })
             .collect();
-        let v = verify::compare(reference, &r.sim.particles, r.sim.t, &peaks);
+        let timings: Vec<verify::GaugeTiming> = g
+            .traces
+            .iter()
+            .map(|t| {
+                (
+                    t.name.clone(),
+                    t.arrival(&r.gauges.times),
+                    t.positive_impulse(&r.gauges.times),
+                )
+            })
+            .collect();
+        let v = verify::compare(reference, &r.sim.particles, r.sim.t, &peaks, &timings);
         if let Verification::Cole(c) = &v {
             let rows: Vec<(&str, [f64; 5])> = c
                 .peaks

@@ -342,6 +342,7 @@ mod tests {
                 position: vec![],
                 peak_p: Some(peak),
                 arrival_t: Some(1e-4),
+                impulse: None,
                 chamber: None,
             }],
             status: Status::Completed,

@@ -48,6 +48,34 @@ impl GaugeTrace {
         Some(t[k - 1] + f * (t[k] - t[k - 1]))
     }
 
+    /// Positive-phase impulse, Pa s: the integral of the overpressure `p - p0` (`p0` the
+    /// record's first value) from the arrival ([`GaugeTrace::arrival`]) to the first sample
+    /// after it where the overpressure is no longer positive (trapezoidal rule; the end of
+    /// the record if it never falls back). `None` without an arrival.
+    pub fn positive_impulse(&self, t: &[f64]) -> Option<f64> {
+        let p0 = *self.p.iter().find(|x| x.is_finite())?;
+        let ta = self.arrival(t)?;
+        let k0 = t.iter().position(|&x| x >= ta)?;
+        // from the start of the rise: back to the last sample at ambient before the arrival
+        let start = (0..k0).rev().find(|&k| !(self.p[k] > p0)).unwrap_or(0);
+        let mut sum = 0.0;
+        for k in start..self.p.len() - 1 {
+            let (a, b) = (self.p[k] - p0, self.p[k + 1] - p0);
+            if !(a.is_finite() && b.is_finite()) {
+                continue;
+            }
+            if k >= k0 && b <= 0.0 {
+                // the positive phase ends between k and k + 1
+                if a > 0.0 {
+                    sum += 0.5 * a * (t[k + 1] - t[k]) * a / (a - b);
+                }
+                break;
+            }
+            sum += 0.5 * (a.max(0.0) + b.max(0.0)) * (t[k + 1] - t[k]);
+        }
+        Some(sum)
+    }
+
     /// The incident shock (chamber gauges): its arrival time, s, the first time the
     /// pressure reaches twice its initial value (linearly interpolated between samples),
     /// and its peak, Pa, the largest pressure within `window` s after the arrival.
@@ -143,6 +171,7 @@ impl GaugeTrace {
                     position: self.position.clone(),
                     peak_p: inc.and_then(|(_, p)| finite(p)),
                     arrival_t: inc.and_then(|(t, _)| finite(t)),
+                    impulse: None,
                     chamber: Some(ChamberGauge {
                         max_p: self.peak(),
                         definition: "arrival: first time the gauge pressure reaches twice its \
@@ -157,6 +186,7 @@ impl GaugeTrace {
                 position: self.position.clone(),
                 peak_p: finite(self.peak()),
                 arrival_t: self.arrival(times).and_then(finite),
+                impulse: self.positive_impulse(times).and_then(finite),
                 chamber: None,
             },
         }
@@ -208,6 +238,33 @@ mod tests {
         // the whole-record peak is the spike; a window reaching it takes it
         assert!((g.peak() - 400e5).abs() < 1e-6);
         assert!((g.incident(&t, 3e-4).unwrap().1 - 400e5).abs() < 1e-6);
+    }
+
+    /// A Friedlander pulse `p0 + P (1 - s/T) e^(-s/T)` arriving at `ta` (a jump, then the
+    /// decay through a negative phase): the positive impulse is `P T / e` exactly.
+    #[test]
+    fn positive_impulse_of_a_friedlander_pulse() {
+        let (p0, pk, tp, ta) = (1e5, 3e5, 2e-4, 1e-4);
+        let t: Vec<f64> = (0..4000).map(|k| k as f64 * 2e-7).collect();
+        let p = t
+            .iter()
+            .map(|&t| {
+                if t < ta {
+                    p0
+                } else {
+                    let s = (t - ta) / tp;
+                    p0 + pk * (1.0 - s) * (-s).exp()
+                }
+            })
+            .collect();
+        let g = GaugeTrace {
+            name: "g".into(),
+            position: vec![1.0],
+            p,
+        };
+        let exact = pk * tp / std::f64::consts::E;
+        let i = g.positive_impulse(&t).unwrap();
+        assert!((i - exact).abs() < 5e-3 * exact, "{i} vs {exact}");
     }
 
     #[test]

@@ -157,6 +157,10 @@ pub struct GaugeSummary {
     pub peak_p: Option<f64>,
     /// Arrival time, s.
     pub arrival_t: Option<f64>,
+    /// Positive-phase impulse, Pa s ([`crate::measure::gauges::GaugeTrace::positive_impulse`];
+    /// not for chamber gauges).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub impulse: Option<f64>,
     /// Chamber gauges: the whole record's largest pressure and the definition used.
     #[serde(flatten)]
     pub chamber: Option<ChamberGauge>,
@@ -222,6 +226,7 @@ pub struct EnergyBracket {
 #[serde(untagged)]
 pub enum Verification {
     Cole(ColeCheck),
+    FreeAir(FreeAirCheck),
     Taylor(TaylorCheck),
     Riemann(RiemannCheck),
     Sedov(SedovCheck),
@@ -254,6 +259,38 @@ pub struct ColePeak {
     pub peak_cole: f64,
     #[serde(deserialize_with = "nan_null")]
     pub ratio: f64,
+}
+
+/// Gauge peaks of a charge in free air against Kinney & Graham's (1985) empirical law.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct FreeAirCheck {
+    pub reference: String,
+    #[serde(deserialize_with = "nan_null")]
+    pub charge_mass: f64,
+    pub peaks: Vec<FreeAirPeak>,
+}
+
+/// One gauge of a free-air blast: peak overpressure against the empirical law, with the
+/// measured arrival time and positive impulse.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct FreeAirPeak {
+    pub gauge: String,
+    /// Distance from the charge centre, m.
+    #[serde(deserialize_with = "nan_null")]
+    pub r: f64,
+    /// Scaled distance `R / W^(1/3)`, m/kg^(1/3).
+    #[serde(deserialize_with = "nan_null")]
+    pub z: f64,
+    /// Peak overpressure, Pa: SPH, and the empirical law's.
+    #[serde(deserialize_with = "nan_null")]
+    pub overpressure_sph: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub overpressure_law: f64,
+    #[serde(deserialize_with = "nan_null")]
+    pub ratio: f64,
+    /// Arrival time, s, and positive-phase impulse, Pa s (SPH; `None` if not measured).
+    pub arrival_sph: Option<f64>,
+    pub impulse_sph: Option<f64>,
 }
 
 /// A detonating slab against the Taylor wave.
@@ -317,6 +354,7 @@ mod tests {
             position: vec![0.0, 0.1],
             peak_p: Some(2e6),
             arrival_t: None,
+            impulse: (!chamber).then_some(3.5),
             chamber: chamber.then(|| ChamberGauge {
                 max_p: f64::NAN,
                 definition: "d".into(),

@@ -8,7 +8,8 @@ use crate::exact::riemann::{Primitive, RiemannProblem, StiffGas};
 use crate::exact::sedov::Sedov;
 use crate::exact::taylor::{EndCondition, TaylorWave};
 use crate::measure::summary::{
-    nan_null, ColeCheck, ColePeak, RiemannCheck, SedovCheck, TaylorCheck, Verification,
+    nan_null, ColeCheck, ColePeak, FreeAirCheck, FreeAirPeak, RiemannCheck, SedovCheck,
+    TaylorCheck, Verification,
 };
 use serde::{Deserialize, Serialize};
 
@@ -66,6 +67,13 @@ pub enum Reference {
         charge_mass: f64,
         charge_radius: f64,
     },
+    /// A TNT charge in free air: peak overpressures at the gauges against Kinney & Graham's
+    /// (1985) empirical law ([`kinney_graham`]; W in kg TNT, ambient pressure `p0`, Pa).
+    KinneyGraham {
+        charge_mass: f64,
+        #[serde(default = "atmosphere")]
+        p0: f64,
+    },
     Taylor {
         end: TaylorEnd,
         #[serde(default = "tnt_rho0")]
@@ -83,6 +91,10 @@ pub enum Reference {
 pub enum TaylorEnd {
     Wall,
     Free,
+}
+
+fn atmosphere() -> f64 {
+    101325.0
 }
 
 fn tnt_rho0() -> f64 {
@@ -311,8 +323,21 @@ pub fn cole_peak(charge_mass_kg: f64, r_m: f64) -> f64 {
     52.4e6 * (charge_mass_kg.cbrt() / r_m).powf(1.13)
 }
 
+/// Peak incident overpressure, Pa, of a TNT charge of `charge_mass_kg` in free air at
+/// distance `r_m` (m) and ambient pressure `p0` (Pa), Kinney & Graham (1985), "Explosive
+/// Shocks in Air", eq. for the scaled distance `Z = R / W^(1/3)` (m/kg^(1/3)):
+/// `ps/p0 = 808 (1 + (Z/4.5)^2) / sqrt((1 + (Z/0.048)^2)(1 + (Z/0.32)^2)(1 + (Z/1.35)^2))`.
+pub fn kinney_graham(charge_mass_kg: f64, r_m: f64, p0: f64) -> f64 {
+    let z = r_m / charge_mass_kg.cbrt();
+    let sq = |a: f64| 1.0 + (z / a) * (z / a);
+    p0 * 808.0 * sq(4.5) / (sq(0.048) * sq(0.32) * sq(1.35)).sqrt()
+}
+
 /// A gauge's measured peak, for comparisons: (name, distance from the origin in m, peak Pa).
 pub type GaugePeak = (String, f64, f64);
+
+/// A gauge's arrival time (s) and positive impulse (Pa s), by name, where measured.
+pub type GaugeTiming = (String, Option<f64>, Option<f64>);
 
 /// Compares the final state (and the gauge peaks) with the reference: the summary's
 /// `verification` block.
@@ -321,12 +346,16 @@ pub fn compare<const D: usize>(
     p: &Particles<D>,
     t: f64,
     gauges: &[GaugePeak],
+    timings: &[GaugeTiming],
 ) -> Verification {
     match r {
         Reference::Cole {
             charge_mass,
             charge_radius,
         } => cole_check(*charge_mass, *charge_radius, gauges),
+        Reference::KinneyGraham { charge_mass, p0 } => {
+            free_air_check(*charge_mass, *p0, gauges, timings)
+        }
         Reference::Taylor { .. } => {
             let tw = r.taylor_wave().unwrap();
             let m = slab_metrics(p, &tw, t);
@@ -356,6 +385,37 @@ pub fn compare<const D: usize>(
 
 fn error(e: String) -> Verification {
     Verification::Error { error: e }
+}
+
+/// Gauge peak overpressures against Kinney & Graham's law.
+fn free_air_check(
+    charge_mass: f64,
+    p0: f64,
+    gauges: &[GaugePeak],
+    timings: &[GaugeTiming],
+) -> Verification {
+    let peaks = gauges
+        .iter()
+        .map(|(name, dist, peak)| {
+            let law = kinney_graham(charge_mass, *dist, p0);
+            let timing = timings.iter().find(|t| &t.0 == name);
+            FreeAirPeak {
+                gauge: name.clone(),
+                r: *dist,
+                z: dist / charge_mass.cbrt(),
+                overpressure_sph: peak - p0,
+                overpressure_law: law,
+                ratio: (peak - p0) / law,
+                arrival_sph: timing.and_then(|t| t.1),
+                impulse_sph: timing.and_then(|t| t.2),
+            }
+        })
+        .collect();
+    Verification::FreeAir(FreeAirCheck {
+        reference: "Kinney & Graham (1985) free-air peak overpressure".into(),
+        charge_mass,
+        peaks,
+    })
 }
 
 /// Gauge peaks against Cole's law.
@@ -526,5 +586,29 @@ fn sedov_check<const D: usize>(
             rho_peak_exact: rho0 * (gamma + 1.0) / (gamma - 1.0),
         }),
         None => error("no blast front found".into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::kinney_graham;
+
+    /// Kinney & Graham's law falls monotonically with distance, tends to the acoustic
+    /// `1/R` decay far away (`ps(2R)/ps(R) -> 1/2`) and scales with the ambient pressure;
+    /// at the same scaled distance a charge 8 times heavier gives the same overpressure at
+    /// twice the distance (Hopkinson-Cranz scaling).
+    #[test]
+    fn kinney_graham_law_decays_and_scales() {
+        let mut last = f64::INFINITY;
+        for k in 1..200 {
+            let p = kinney_graham(1.0, 0.05 * k as f64, 101325.0);
+            assert!(p < last && p > 0.0);
+            last = p;
+        }
+        let far = kinney_graham(1.0, 2000.0, 1e5) / kinney_graham(1.0, 1000.0, 1e5);
+        assert!((far - 0.5).abs() < 1e-3, "{far}");
+        let a = kinney_graham(1.0, 1.0, 101325.0);
+        assert!((kinney_graham(8.0, 2.0, 101325.0) - a).abs() < 1e-9 * a);
+        assert!((kinney_graham(1.0, 1.0, 2.0 * 101325.0) - 2.0 * a).abs() < 1e-9 * a);
     }
 }
