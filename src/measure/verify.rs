@@ -399,13 +399,16 @@ fn free_air_check(
         .map(|(name, dist, peak)| {
             let law = kinney_graham(charge_mass, *dist, p0);
             let timing = timings.iter().find(|t| &t.0 == name);
+            // a gauge the shock has not reached by the end has no peak to compare
+            let reached = timing.is_some_and(|t| t.1.is_some());
+            let over = if reached { peak - p0 } else { f64::NAN };
             FreeAirPeak {
                 gauge: name.clone(),
                 r: *dist,
                 z: dist / charge_mass.cbrt(),
-                overpressure_sph: peak - p0,
+                overpressure_sph: over,
                 overpressure_law: law,
-                ratio: (peak - p0) / law,
+                ratio: over / law,
                 arrival_sph: timing.and_then(|t| t.1),
                 impulse_sph: timing.and_then(|t| t.2),
             }
