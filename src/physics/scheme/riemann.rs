@@ -387,6 +387,12 @@ fn rates_of<const D: usize>(
             pi.min(pj).min(0.0)
         };
         ps = ps.max(floor);
+        if p.mat[j] != mati && prm.interface_repulsion > 0.0 {
+            // Monaghan & Rafiee (2013): a repulsion between unlike particles, here added
+            // to the pair's interface pressure (so that the pair's work stays p* (v - v*)
+            // and total energy is conserved)
+            ps += prm.interface_repulsion * (pi.abs() + pj.abs());
+        }
         let rhoj = p.rho[j] * geo.map_or(1.0, |g| g.g[j]);
         let mj = p.m[j];
         // the pair's symmetric weight S_ij (see the module doc)
