@@ -209,6 +209,24 @@ pub struct DensityMaterials<'a> {
     pub rho0: &'a [Option<f64>],
 }
 
+impl DensityMaterials<'_> {
+    /// The cap of each material's density floor: its reference density for a liquid or a
+    /// solid (infinite when unknown), `gas_cap` for a gas.
+    fn caps(&self, gas_cap: f64) -> Vec<f64> {
+        self.gas
+            .iter()
+            .zip(self.rho0)
+            .map(|(&g, r)| {
+                if g {
+                    gas_cap
+                } else {
+                    r.unwrap_or(f64::INFINITY)
+                }
+            })
+            .collect()
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DensityPlan {
     /// Integrated by the continuity equation, eq. (17a), only.
@@ -272,39 +290,16 @@ impl DensityPlan {
         targets: &mut Vec<(f64, bool)>,
         geo: Option<&[f64]>,
     ) -> Option<usize> {
-        let (gas, rho0) = (mats.gas, mats.rho0);
         match self {
             DensityPlan::Continuity => None,
             DensityPlan::Floor => {
-                let cap: Vec<f64> = gas
-                    .iter()
-                    .zip(rho0)
-                    .map(|(&g, r)| {
-                        if g {
-                            f64::INFINITY
-                        } else {
-                            r.unwrap_or(f64::INFINITY)
-                        }
-                    })
-                    .collect();
-                *targets = floor_targets(p, nl, &cap, pair, geo);
+                *targets = floor_targets(p, nl, &mats.caps(f64::INFINITY), pair, geo);
                 let n = p.n_real;
                 Some(apply_hybrid(&mut p.rho[..n], targets))
             }
             DensityPlan::Hybrid { gas_number } => {
-                let cap: Vec<f64> = gas
-                    .iter()
-                    .zip(rho0)
-                    .map(|(&g, r)| {
-                        if g {
-                            f64::NAN
-                        } else {
-                            r.unwrap_or(f64::INFINITY)
-                        }
-                    })
-                    .collect();
-                let number: Vec<bool> = gas.iter().map(|&g| gas_number && g).collect();
-                *targets = hybrid_targets(p, nl, &cap, &number, pair);
+                let number: Vec<bool> = mats.gas.iter().map(|&g| gas_number && g).collect();
+                *targets = hybrid_targets(p, nl, &mats.caps(f64::NAN), &number, pair);
                 let n = p.n_real;
                 Some(apply_hybrid(&mut p.rho[..n], targets))
             }

@@ -1,6 +1,8 @@
 //! Quasi-1D geometry (cylindrical and spherical symmetry of a 1D case): the symmetry and
 //! the geometric factors that the planar SPH operators take.
 
+use super::Rates;
+use crate::engine::particles::Particles;
 use serde::{Deserialize, Serialize};
 
 /// Symmetry of a 1D problem (docs/equations.md).
@@ -48,4 +50,23 @@ pub struct GeoFactors<'a> {
     pub n: f64,
     /// `g_j = (r_j / r0_j)^n` for every particle (ghosts: their source's).
     pub g: &'a [f64],
+}
+
+impl GeoFactors<'_> {
+    /// Turns the planar SPH rates of particle `i` (sums with planar densities) into the
+    /// quasi-1D ones: `Dv/Dt = g (planar)`, `De/Dt = g (planar) - n p v/(rho r)`,
+    /// `Drho/Dt = (planar)/g - n rho v/r`, `div v += n v/r` (docs/equations.md). Shared by
+    /// every scheme.
+    #[inline(always)]
+    pub fn add_sources<const D: usize>(&self, i: usize, p: &Particles<D>, acc: &mut Rates<D>) {
+        let gi = self.g[i];
+        let r = p.x[i][0];
+        let vr_over_r = if r > 0.0 { p.v[i][0] / r } else { 0.0 };
+        for k in 0..D {
+            acc.dv[k] *= gi;
+        }
+        acc.de = gi * acc.de - self.n * p.p[i] / p.rho[i] * vr_over_r;
+        acc.drho = acc.drho / gi - self.n * p.rho[i] * vr_over_r;
+        acc.divv += self.n * vr_over_r;
+    }
 }

@@ -253,15 +253,8 @@ fn rates_of<const D: usize>(
     // relative rate of the planar density, for the smoothing length (eq. 21)
     acc.dln_rho_planar = acc.drho / rhoi;
     if let Some(g) = geo {
-        // geometric source terms (docs/equations.md), see GeoFactors
-        let r = xi[0];
-        let vr_over_r = if r > 0.0 { vi[0] / r } else { 0.0 };
-        for k in 0..D {
-            acc.dv[k] *= gi;
-        }
-        acc.de = gi * acc.de - g.n * p.p[i] / p.rho[i] * vr_over_r;
-        acc.drho = acc.drho / gi - g.n * p.rho[i] * vr_over_r;
-        acc.divv += g.n * vr_over_r;
+        // geometric source terms (docs/equations.md)
+        g.add_sources(i, p, &mut acc);
     }
     acc
 }
