@@ -3,32 +3,24 @@
 //! of 1000:1 density at one pressure, and a TNT charge in free air (conservation).
 
 use blastsph::exact::riemann::{Primitive, RiemannProblem, StiffGas};
-use blastsph::job::run::{run, RunOptions, RunReport};
+use blastsph::job::run::RunReport;
 use blastsph::measure::summary::Verification;
 use blastsph::setup::case::CaseSource;
 
-/// Runs a case (built-in name, or TOML text when `text` is given) of dimension `D` quietly
-/// into a temporary folder; the run must complete.
+mod common;
+
+/// Runs a built-in case, or the case given as TOML `text` (named `case`), of dimension `D`.
 fn run_case<const D: usize>(case: &str, text: Option<&str>, set: &[&str]) -> RunReport<D> {
-    let src = match text {
-        Some(t) => CaseSource {
-            file: case.to_string(),
-            text: t.to_string(),
-        },
-        None => CaseSource::resolve(case).unwrap(),
-    };
-    let sets: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    let c = src.parse(&sets).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let opts = RunOptions {
-        out: dir.path().to_path_buf(),
-        quiet: true,
-        snapshots: false,
-        plots: false,
-    };
-    let r = run(src.build::<D>(&c).unwrap(), &opts).unwrap();
-    assert!(r.error.is_none(), "{case}: {:?}", r.error);
-    r
+    match text {
+        Some(t) => common::run_source(
+            &CaseSource {
+                file: case.to_string(),
+                text: t.to_string(),
+            },
+            set,
+        ),
+        None => common::run_case(case, set),
+    }
 }
 
 /// The water-air tube (water, stiffened gas, at 1 GPa against air at 50 kg/m^3, and the

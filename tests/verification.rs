@@ -1,28 +1,12 @@
 //! Verification against exact solutions (run with `cargo test --release`).
 
 use blastsph::exact::riemann::{Primitive, RiemannProblem};
-use blastsph::job::run::{run, RunOptions};
 use blastsph::measure::summary::{SedovCheck, Verification};
 use blastsph::measure::verify;
 use blastsph::setup::case::CaseSource;
 
-/// Runs a built-in case of dimension `D` quietly into a temporary folder; the run must
-/// complete.
-fn run_case<const D: usize>(case: &str, set: &[&str]) -> blastsph::job::run::RunReport<D> {
-    let src = CaseSource::resolve(case).unwrap();
-    let sets: Vec<String> = set.iter().map(|s| s.to_string()).collect();
-    let c = src.parse(&sets).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let opts = RunOptions {
-        out: dir.path().to_path_buf(),
-        quiet: true,
-        snapshots: false,
-        plots: false,
-    };
-    let r = run(src.build::<D>(&c).unwrap(), &opts).unwrap();
-    assert!(r.error.is_none(), "{:?}", r.error);
-    r
-}
+mod common;
+use common::run_case;
 
 fn run_1d(case: &str, set: &[&str]) -> blastsph::job::run::RunReport<1> {
     run_case::<1>(case, set)
