@@ -182,3 +182,45 @@ fn tnt_sphere_in_free_air_runs_and_conserves_energy() {
         .fold(0.0, f64::max);
     assert!(r_shock > 3.0 * 0.0527, "shock at {r_shock} m");
 }
+
+/// A static gas mixture in 2D: detonation products (JWL) at 100 kg/m^3 beside air at
+/// 1 kg/m^3, both at 1e6 Pa, the products at half the air's spacing (particles 25 times
+/// heavier), for about 6 sound-crossing times of the box: the pressure stays uniform.
+#[test]
+fn static_gas_mixture_stays_at_one_pressure() {
+    let text = r#"name = "mixture"
+dimension = 2
+[domain]
+min = [0.0, 0.0]
+max = [0.4, 0.2]
+faces = { x_min = "symmetry", x_max = "symmetry", y_min = "symmetry", y_max = "symmetry" }
+[time]
+end = 2e-3
+[scheme]
+kind = "riemann"
+[[regions]]
+name = "products"
+material = "tnt"
+shape = { type = "box", min = [0.0, 0.0], max = [0.2, 0.2] }
+spacing = 0.005
+rho = 100.0
+p = 1e6
+[[regions]]
+name = "air"
+material = "air"
+shape = { type = "box", min = [0.2, 0.0], max = [0.4, 0.2] }
+spacing = 0.01
+rho = 1.0
+p = 1e6
+"#;
+    let r = run_case::<2>("mixture", Some(text), &[]);
+    let p = &r.sim.particles;
+    let dev = (0..p.n_real)
+        .map(|i| (p.p[i] / 1e6 - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "static mixture: largest pressure deviation {:.2} %",
+        100.0 * dev
+    );
+    assert!(dev < 0.015, "pressure deviation {dev}");
+}
