@@ -3,38 +3,42 @@
 //!
 //! Each pair `i, j` exchanges momentum and energy through an interface state `(p*, u*)`
 //! on the pair's axis `e_ij = (x_j - x_i)/r`, from the acoustic (linearised) Riemann
-//! solver with shock impedances (Parshikov & Medin 2002, J. Comput. Phys. 180; Dukowicz
-//! 1985, J. Comput. Phys. 61, for the impedance `Z = rho (c + s max(0, u_L - u_R))`):
+//! solver (Parshikov & Medin 2002, J. Comput. Phys. 180) with shock impedances
+//! ([`acoustic_star`]: Dukowicz 1985, J. Comput. Phys. 61, and a strong-shock floor):
 //!
 //! `p* = (Z_R p_L + Z_L p_R + Z_L Z_R (u_L - u_R)) / (Z_L + Z_R)`,
 //! `u* = (Z_L u_L + Z_R u_R + p_L - p_R) / (Z_L + Z_R)`,
 //!
-//! where `(p, u)_L` and `(p, u)_R` are the pressure and axial velocity reconstructed from
-//! `i` and from `j` to the pair's midpoint with limited slopes (a MUSCL-type
-//! reconstruction along the pair, as in Inutsuka 2002's second-order Godunov SPH): in
-//! smooth flow the two agree and the pair exchanges no dissipation; at a shock the limiter
-//! takes the slopes to zero and the solver's upwind dissipation acts. The impedances are
-//! the particles' own (`rho_i c_i`, `rho_j c_j`), so at a 1000:1 contact `p*` and `u*` are
-//! those of the interface, not of an average of the two sides.
+//! where `(p, u)_L` and `(p, u)_R` are the pressure and axial velocity carried from `i` and
+//! from `j` to the pair's midpoint (a MUSCL-type reconstruction along the pair, as in
+//! Inutsuka 2002's second-order Godunov SPH): within a material with limited slopes of
+//! corrected gradients ([`gradients`]), so that in smooth flow the two agree and the pair
+//! exchanges no dissipation, while at a shock the limiter takes the slopes to zero and the
+//! solver's upwind dissipation acts; across an interface the pressure first order and the
+//! velocity from the stiffer side's own gradient. The impedances are the particles' own,
+//! so at a 1000:1 contact `p*` and `u*` are those of the interface, not an average.
 //!
-//! The equations (Parshikov & Medin 2002, eqs. 19-21, in the notation of docs/equations.md):
+//! The equations (after Parshikov & Medin 2002, eqs. 19-21), with `g_ij = |dW_ij/dr|` and a
+//! pair weight `S_ij` that is the same for `i, j` and `j, i`:
 //!
-//! `Drho_i/Dt = 2 rho_i sum_j (m_j/rho_j) (v_i - v*_ij) . grad_i W_ij`,
-//! `Dv_i/Dt = -2 sum_j m_j p*_ij / (rho_i rho_j) grad_i W_ij`,
-//! `De_i/Dt = 2 sum_j m_j p*_ij / (rho_i rho_j) (v_i - v*_ij) . grad_i W_ij`,
+//! `Drho_i/Dt = rho_i^2 sum_j 2 m_j S_ij (u_i - u*_ij) g_ij`,
+//! `Dv_i/Dt = -sum_j 2 m_j S_ij p*_ij grad_i W_ij`,
+//! `De_i/Dt = sum_j 2 m_j S_ij p*_ij (u_i - u*_ij) g_ij`,
 //!
-//! with `v*_ij` the interface velocity (only its axial component `u*` enters, since
-//! `grad_i W_ij` lies on the axis). Since `p*_ij` and `v*_ij` are the same for `i, j` and
-//! `j, i`, the sum of `m_i (v_i . Dv_i/Dt + De_i/Dt)` over all particles is
-//! `-2 sum_ij m_i m_j p* / (rho_i rho_j) v* . grad_i W_ij = 0`: total energy and momentum
-//! are conserved pair by pair. With `p* = (p_i + p_j)/2`, `u* = (u_i + u_j)/2` the equations
-//! are the volume continuity, the symmetric momentum and an own-volume energy equation:
-//! the density rate of each particle is the partner of its pressure work, so the pressure
-//! work of `i` is `p*/rho_i^2` times its own continuity rate, pair by pair.
+//! (`u_i = v_i . e_ij`; only the axial component of the interface velocity enters, since
+//! `grad_i W_ij = g_ij e_ij` lies on the axis). As `p*`, `u*` and `S_ij` are symmetric in
+//! the pair, the sum of `m_i (v_i . Dv_i/Dt + De_i/Dt)` over all particles vanishes pair by
+//! pair (total energy and momentum conserved exactly), and the energy change of each
+//! particle is `p*/rho_i^2` times its own density change, pair by pair. `S_ij =
+//! 1/(rho_i rho_j)` across a material interface (volume weights: a contact of 1000:1
+//! density at one pressure is an equilibrium on a lattice of equal spacing; with `p* =
+//! (p_i + p_j)/2`, `u* = (u_i + u_j)/2` these are the volume continuity and the symmetric
+//! momentum forms) and `S_ij = 1/rho_bar^2`, `rho_bar = (rho_i + rho_j)/2`, within a material
+//! (bounded weights: with volume weights an expanding neighbour's weight grows as its
+//! density falls, and pairs of products particles ran to zero density).
 //!
-//! The density is integrated per particle (continuity), so a material interface stays
-//! sharp; the volume weights `m_j/rho_j` make a contact of 1000:1 density at one pressure
-//! an equilibrium on any lattice of equal spacing.
+//! The density is integrated per particle (continuity, with the floor of
+//! [`super::DensityPlan::Floor`]), so a material interface stays sharp.
 
 use super::{pair_grad, GeoFactors, Limiter, Rates, SchemeParams};
 use crate::engine::neighbors::NeighbourList;
