@@ -246,7 +246,7 @@ pub enum DensityPlan {
     Hybrid { gas_number: bool },
     /// The Riemann scheme's density: the continuity density, never below the summation
     /// density over the particle's own material where all of its neighbours are of that
-    /// material ([`floor_targets`]; for a liquid capped at its reference density). The
+    /// material (`floor_targets`; for a liquid capped at its reference density). The
     /// floor catches the integrated density where it has drifted below what the particles'
     /// spacing says, which happens in the strong expansion of detonation products: there
     /// pairs of particles ran to zero density (1e-9 kg/m^3) within a few steps while their
