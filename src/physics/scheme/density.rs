@@ -134,8 +134,6 @@ pub fn hybrid_targets<const D: usize>(
         .collect()
 }
 
-/// Applies [`hybrid_targets`]: the summation density in the interior, at least the
-/// summation density at interfaces. Returns how many densities were changed.
 /// The floor of [`DensityPlan::Floor`] for every real particle: where all of its
 /// neighbours are of its own material, its summation density (eq. (9) over them; in
 /// quasi-1D geometry the planar sum divided by the factor `g`), capped at `cap[material]`;
@@ -168,6 +166,8 @@ pub fn floor_targets<const D: usize>(
         .collect()
 }
 
+/// Applies [`hybrid_targets`]: the summation density in the interior, at least the
+/// summation density at interfaces. Returns how many densities were changed.
 pub fn apply_hybrid(rho: &mut [f64], targets: &[(f64, bool)]) -> usize {
     let mut count = 0;
     for (r, &(sum, interior)) in rho.iter_mut().zip(targets) {
