@@ -494,13 +494,7 @@ mod tests {
     }
 
     fn random_particles(n: usize, seed: u64) -> Particles<3> {
-        let mut s = seed;
-        let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = super::super::tests::uniform(seed);
         let mut seeds = Vec::new();
         for _ in 0..n {
             let heavy = rnd() < 0.3;

@@ -145,13 +145,7 @@ fn own_pressure_symmetric_is_isentropic_with_volume_continuity() {
 #[test]
 fn momentum_rate_sums_to_zero() {
     let mut seeds = Vec::new();
-    let mut s = 12345u64;
-    let mut rnd = || {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rnd = uniform(12345);
     for _ in 0..300 {
         seeds.push(Seed::<3> {
             x: [rnd(), rnd(), rnd()],
@@ -412,4 +406,16 @@ fn density_plan_follows_the_options() {
     assert_eq!(plan(c, 3, 4), DensityPlan::Continuity);
     assert_eq!(plan(c, 3, 6), DensityPlan::Reinit);
     assert!(DensityPlan::Reinit.integrated() && !DensityPlan::Reinit.bounds_after_kick());
+}
+
+/// A reproducible stream of uniform numbers in [0, 1) (a 64-bit linear congruential
+/// generator) for the random states of the scheme tests.
+pub(super) fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut s = seed;
+    move || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    }
 }
