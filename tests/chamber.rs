@@ -15,8 +15,9 @@ const CELLS: usize = 50;
 /// are about 8 mm wide at the charge; the paper's 0.4 and 0.8, 10 and 20 mm, get one and
 /// two particles, and measured on this grid with the previous hybrid scheme they raised
 /// the nearest gauge's peak: 76 and 60 bar against 57 bar without water; `blastsph paper`
-/// runs them at 100 x 100).
-const WATER: [f64; 3] = [1.0, 1.4, 1.8];
+/// runs them at 100 x 100). The paper's 1.4 is left to `blastsph paper`, to keep the long
+/// suite short.
+const WATER: [f64; 2] = [1.0, 1.8];
 
 fn runs() -> (Summary, Vec<Summary>) {
     let out = std::env::temp_dir().join(format!("blastsph-chamber-test-{}", std::process::id()));
@@ -55,13 +56,15 @@ fn arrival(s: &Summary, k: usize) -> f64 {
 }
 
 #[test]
+#[ignore = "long verification suite, run by .ci/run (three 50 x 50 chamber runs, about 10 minutes)"]
 fn water_mitigates_the_blast_in_the_chamber() {
     let (air, water) = runs();
     // the measurements first, so that a failing run still shows them
     for (s, w) in std::iter::once((&air, 0.0)).chain(water.iter().zip(WATER)) {
         println!(
             "water {w}: {} drift {:+.3e} p_eq {:?} settled {} at {:?} s, spread {:?}, gas \
-             volume average {:?} | peaks {:?} | arrivals {:?} | wall {:?} s",
+             volume average {:?} | peaks {:?} | arrivals {:?} | wall {:?} s | stray gas {:?} | \
+             particles {:?}, largest neighbour mass ratio {:?}",
             s.status,
             s.energy_drift,
             s.equilibrium_p(),
@@ -72,6 +75,13 @@ fn water_mitigates_the_blast_in_the_chamber() {
             (0..4).map(|k| peak(s, k)).collect::<Vec<_>>(),
             (0..4).map(|k| arrival(s, k)).collect::<Vec<_>>(),
             s.wall_s,
+            s.resolution
+                .stray_particles
+                .iter()
+                .map(|x| x.count)
+                .collect::<Vec<_>>(),
+            s.resolution.particles_final,
+            s.resolution.max_neighbour_mass_ratio,
         );
     }
     for (s, w) in std::iter::once((&air, 0.0)).chain(water.iter().zip(WATER)) {
@@ -99,7 +109,8 @@ fn water_mitigates_the_blast_in_the_chamber() {
     // assumed 3-5 km/s in the water) and shortens the air path in front of the shield by
     // 1 cm, about 5 us for the air shock driven by the shell (measured at 1.5-1.8 km/s; the
     // air shock at about 2 km/s). On this grid the smeared front of the air next to the
-    // water decides (measured 20.3 / 22.7 / 19.7 us behind water 1.0 / 1.4 / 1.8).
+    // water decides (measured 20.3 / 22.7 / 19.7 us behind water 1.0 / 1.4 / 1.8, which is why
+    // gauge A's arrivals are not ordered among the shields).
     let n = air.gauges.len();
     for k in 0..n {
         let t_air = arrival(&air, k);

@@ -250,6 +250,7 @@ fn sedov2d_shock_radius_within_3_percent() {
 }
 
 #[test]
+#[ignore = "long verification suite, run by .ci/run (about 2 minutes)"]
 fn sedov3d_shock_radius_within_5_percent() {
     sedov::<3>("sedov3d", 0.05);
 }
@@ -377,6 +378,7 @@ fn tnt_expanding_into_air_runs_cleanly() {
 /// Underwater explosion of a 137 kg TNT sphere (quasi-1D spherical): peak pressures at
 /// 10 <= R/a <= 25 within 20 % of Cole's empirical law (valid for R/a > 10).
 #[test]
+#[ignore = "long verification suite, run by .ci/run (about 4 minutes)"]
 fn underwater_explosion_peaks_follow_cole() {
     let r = run_1d("undex-sphere", &[]);
     let peaks = match &r.summary.verification {

@@ -53,6 +53,28 @@ fn print_summary(s: &Summary, out: &Path) {
         "  energy drift {:+.3e}, mass drift {:+.3e}",
         s.energy_drift, s.mass_drift
     );
+    let res = &s.resolution;
+    let counts: Vec<String> = res
+        .particles_final
+        .iter()
+        .map(|(m, n)| format!("{m} {n}"))
+        .collect();
+    let r = &res.max_neighbour_mass_ratio;
+    print!(
+        "  particles: {}; largest neighbour mass ratio {:.3e} ({} / {} at t = {:.3e} s)",
+        counts.join(", "),
+        r.ratio,
+        r.heavy,
+        r.light,
+        r.t
+    );
+    match res.stray_max {
+        Some(m) => println!(
+            ", stray gas particles at most {} (t = {:.3e} s)",
+            m.count, m.t
+        ),
+        None => println!(),
+    }
     // the verification block as it is in summary.json, one key a line
     if let Some(serde_json::Value::Object(v)) = s
         .verification

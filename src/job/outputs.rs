@@ -5,6 +5,7 @@
 use crate::engine::integrate::{Simulation, Unphysical};
 use crate::job::run::{RunOptions, Running};
 use crate::measure::equilibrium::Watch;
+use crate::measure::mixing;
 use crate::measure::summary::{Status, Summary, Verification};
 use crate::measure::verify::{self, GaugePeak};
 use crate::output::{csv, files};
@@ -126,6 +127,11 @@ fn summary<const D: usize>(
             .summaries(case.chamber.as_ref().map(|c| c.peak_window)),
         escaped_particles: escaped_particles(sim, &case.domain),
         wall_repulsion_work: sim.wall_work,
+        resolution: {
+            let mut res = r.resolution.clone();
+            res.particles_final = mixing::particles_by_material(sim, &r.names);
+            res
+        },
         output_folder: opts.out.display().to_string(),
         settling: None,
         verification: None,

@@ -10,6 +10,7 @@ use crate::job::observer::{NoObserver, ProgressEvent, RunObserver};
 use crate::job::outputs;
 use crate::measure::equilibrium::Watch;
 use crate::measure::gauges::Gauges;
+use crate::measure::mixing::{self, ResolutionSummary, StraySample};
 use crate::measure::summary::Summary;
 use crate::output::csv::{self, HistoryRow};
 use crate::output::files;
@@ -107,6 +108,10 @@ pub(crate) struct Running<const D: usize> {
     /// Sums over the steps of the real particles and of the pair interactions.
     pub particle_steps: u64,
     pub pair_count: u64,
+    /// Particle counts, neighbour mass ratios and stray gas ([`mixing`]).
+    pub resolution: ResolutionSummary,
+    /// Whether the run holds gas and water, so that stray gas is counted.
+    stray: bool,
 }
 
 impl<const D: usize> Running<D> {
@@ -127,6 +132,12 @@ impl<const D: usize> Running<D> {
         let mut watch = settling.map(|s| Watch::new(s, &gauge_pts, sim.gas_materials()));
         let gauges = Gauges::new(gauge_pts, &sim);
         let history = vec![history_row(&sim, &names)];
+        let mut resolution = ResolutionSummary {
+            particles_initial: mixing::particles_by_material(&sim, &names),
+            ..Default::default()
+        };
+        let stray = mixing::can_stray(&sim);
+        resolution.sample(&sim, &names, stray);
         if let Some(w) = &mut watch {
             // the first sample cannot settle the chamber (it is before the first window)
             let _ = w.push(&sim);
@@ -143,6 +154,8 @@ impl<const D: usize> Running<D> {
             snapshot_times: Vec::new(),
             particle_steps: 0,
             pair_count: 0,
+            resolution,
+            stray,
         }
     }
 
@@ -154,6 +167,9 @@ impl<const D: usize> Running<D> {
         self.particle_steps += sim.particles.n_real as u64;
         self.pair_count += sim.pairs;
         self.gauges.sample(sim);
+        if sim.step.is_multiple_of(mixing::RATIO_EVERY) {
+            self.resolution.sample(sim, &self.names, self.stray);
+        }
         if !opts.quiet {
             let (who, why) = sim.dt_limiter;
             obs.progress(&ProgressEvent {
@@ -173,6 +189,12 @@ impl<const D: usize> Running<D> {
     /// ParaView file.
     fn snapshot(&mut self, k: usize, case: &Case, opts: &RunOptions) -> std::io::Result<()> {
         let (sim, out) = (&self.sim, &opts.out);
+        let count = self.resolution.sample(sim, &self.names, self.stray);
+        if self.stray {
+            self.resolution
+                .stray_particles
+                .push(StraySample { t: sim.t, count });
+        }
         if D == 1 {
             let exact = case.reference.as_ref().and_then(|r| r.exact_1d(sim.t));
             csv::write_profile(

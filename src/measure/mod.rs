@@ -2,7 +2,8 @@
 //!
 //! Owns the pressure gauges: sampling, peaks and arrivals ([`gauges`]); the equilibrium
 //! (settling) test and its wiring to a run ([`equilibrium`]); the comparison of a run with
-//! its reference: exact solutions and empirical laws ([`verify`]); and the typed summary of
+//! its reference: exact solutions and empirical laws ([`verify`]); material mixing and the mass
+//! resolution at interfaces ([`mixing`]); and the typed summary of
 //! a run, `summary.json` ([`summary`]).
 //!
 //! May use: physics, engine, [`crate::exact`] and [`crate::vector`]. Never setup, output,
@@ -10,5 +11,6 @@
 
 pub mod equilibrium;
 pub mod gauges;
+pub mod mixing;
 pub mod summary;
 pub mod verify;

@@ -6,6 +6,7 @@
 
 use crate::engine::integrate::Counters;
 use crate::measure::equilibrium::Reads;
+pub use crate::measure::mixing::ResolutionSummary;
 use crate::measure::verify::SlabMetrics;
 use serde::{Deserialize, Deserializer, Serialize};
 use std::collections::BTreeMap;
@@ -93,6 +94,10 @@ pub struct Summary {
     /// Work of the wall repulsion forces, J/m^(3-d).
     #[serde(deserialize_with = "nan_null")]
     pub wall_repulsion_work: f64,
+    /// Particles per material, the largest neighbour mass ratio and the stray gas
+    /// particles at each snapshot ([`crate::measure::mixing`]).
+    #[serde(default)]
+    pub resolution: ResolutionSummary,
     pub output_folder: String,
     /// Closed chambers and cases with an `[equilibrium]` table: the settling test.
     #[serde(flatten)]

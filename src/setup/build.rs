@@ -72,6 +72,7 @@ impl CaseSource {
         if real.is_empty() {
             return Err(self.err("regions", "the regions produced no particle"));
         }
+        perturb(&mut real, case.particles.perturbation, case.particles.seed);
         if let Some(b) = &case.blast {
             deposit(&mut real, &arr::<D>(&b.center), b.energy, b.radius)
                 .map_err(|m| self.err("blast.radius", m))?;
@@ -187,6 +188,30 @@ impl CaseSource {
 /// Index of the material `name` in the table.
 fn mat_index(mats: &[Material], name: &str) -> usize {
     mats.iter().position(|m| m.name == name).unwrap()
+}
+
+/// `[particles] perturbation`: `x_k <- x_k (1 + a u)`, `u` uniform in [-1, 1] from a
+/// SplitMix64 stream keyed by `seed`, the particle's index and the axis (the same
+/// perturbation for any thread count and platform).
+fn perturb<const D: usize>(real: &mut [Seed<D>], a: f64, seed: u64) {
+    if a == 0.0 {
+        return;
+    }
+    for (i, s) in real.iter_mut().enumerate() {
+        for k in 0..D {
+            let key = seed ^ ((i as u64) << 2 | k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            let u = (splitmix64(key) >> 11) as f64 / (1u64 << 53) as f64;
+            s.x[k] *= 1.0 + a * (2.0 * u - 1.0);
+        }
+    }
+}
+
+/// SplitMix64 (Steele, Lea & Flood 2014): one output of the generator seeded with `z`.
+fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
 }
 
 /// The particle mass for `particles.n` equal-mass particles, kg (kg/m^(3-d) in 1D and

@@ -118,6 +118,16 @@ pub struct ParticleSpec {
     /// Uniform lattice spacing, m, for every region without its own (mass = rho dx^d).
     #[serde(default)]
     pub spacing: Option<f64>,
+    /// Relative amplitude `a` of a deterministic pseudo-random perturbation of the initial
+    /// positions of the real particles: each coordinate `x_k` becomes `x_k (1 + a u)` with
+    /// `u` uniform in [-1, 1] from `seed`, the particle's index and the axis (default 0: the
+    /// lattice as laid out). For robustness checks: a trustworthy answer does not depend on
+    /// perturbations at the 1e-12 level.
+    #[serde(default)]
+    pub perturbation: f64,
+    /// Seed of the perturbation's random stream.
+    #[serde(default)]
+    pub seed: u64,
 }
 
 /// A region of material. Regions are in priority order: a lattice point inside an earlier

@@ -223,6 +223,13 @@ impl CaseSource {
             }
             _ => {}
         }
+        let a = c.particles.perturbation;
+        if !(0.0..=0.01).contains(&a) {
+            return Err(self.err(
+                "particles.perturbation",
+                format!("expected a relative amplitude in [0, 0.01], got {a}"),
+            ));
+        }
         Ok(())
     }
 

@@ -133,10 +133,16 @@ impl SchemeParams {
                 "expected a finite number >= 0".into(),
             );
         }
-        if self.kind == SchemeKind::Riemann && self.density != DensityMode::Continuity {
+        if self.kind == SchemeKind::Riemann
+            && !matches!(
+                self.density,
+                DensityMode::Continuity | DensityMode::GasNumber
+            )
+        {
             return err(
                 "scheme.density",
-                "kind = \"riemann\" integrates the continuity density: density = \"continuity\""
+                "kind = \"riemann\" takes density = \"continuity\" (integrated, with the \
+                 summation floor) or \"gas_number\" (the gases' number density)"
                     .into(),
             );
         }
@@ -154,7 +160,7 @@ impl SchemeParams {
                 );
             }
         }
-        if self.density == DensityMode::GasNumber {
+        if self.density == DensityMode::GasNumber && self.kind == SchemeKind::Paper {
             for (key, ok, want) in [
                 (
                     "scheme.momentum",
@@ -219,7 +225,11 @@ impl SchemeParams {
     /// [`SchemeParams::density`] and [`SchemeParams::reinit_every`] for the time loop.
     pub fn density_plan(&self, step: u64) -> DensityPlan {
         if self.kind == SchemeKind::Riemann {
-            return DensityPlan::Floor;
+            return if self.density == DensityMode::GasNumber {
+                DensityPlan::Hybrid { gas_number: true }
+            } else {
+                DensityPlan::Floor
+            };
         }
         match self.density {
             DensityMode::Summation | DensityMode::Number => DensityPlan::Sum(self.density),

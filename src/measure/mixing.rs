@@ -1,0 +1,245 @@
+//! Material mixing and mass resolution at interfaces (docs/multimaterial.md section 8):
+//! gas particles stranded inside water (`stray_particles` of `summary.json`), the particle
+//! count of each material and the largest mass ratio between neighbouring particles.
+//!
+//! A **stray** gas particle is a real gas particle (air or detonation products) whose
+//! `2 D` nearest real particles are all of non-gas materials (water): gas that has crossed
+//! into a water layer. Water spray in gas is physical and is not counted (only gas
+//! particles are tested); a gas particle with fewer than `2 D` real particles within its
+//! kernel support is not counted either. `2 D` is the nearest ring of a square or cubic
+//! lattice.
+
+use crate::engine::integrate::Simulation;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Stray gas particles at one time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StraySample {
+    /// Time, s.
+    pub t: f64,
+    /// Gas particles whose `2 D` nearest real particles are all water.
+    pub count: usize,
+}
+
+/// The largest neighbour mass ratio seen over a run, where and when.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct MassRatio {
+    /// `max m_j / m_i` over the real pairs within the kernel support `2 h_i` of `i`.
+    pub ratio: f64,
+    /// Time of the sample that gave it, s.
+    pub t: f64,
+    /// The materials of the heavier and the lighter particle.
+    pub heavy: String,
+    pub light: String,
+}
+
+/// `summary.json`'s record of particle counts, neighbour masses and stray gas.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct ResolutionSummary {
+    /// Real particles per material at the start.
+    pub particles_initial: BTreeMap<String, usize>,
+    /// Real particles per material at the end (splitting adds daughters).
+    pub particles_final: BTreeMap<String, usize>,
+    /// The largest neighbour mass ratio, sampled every [`RATIO_EVERY`] steps and at every
+    /// snapshot.
+    pub max_neighbour_mass_ratio: MassRatio,
+    /// Stray gas particles at each snapshot (runs that hold both gas and water; empty
+    /// otherwise).
+    pub stray_particles: Vec<StraySample>,
+    /// The largest stray count, sampled with the mass ratio (every [`RATIO_EVERY`] steps and
+    /// at every snapshot; gas crossing a shield may be in it only for a few microseconds).
+    pub stray_max: Option<StraySample>,
+}
+
+/// Steps between two samples of the neighbour mass ratio.
+pub const RATIO_EVERY: u64 = 20;
+
+/// Real particles per material, by name (materials with none are left out).
+pub fn particles_by_material<const D: usize>(
+    sim: &Simulation<D>,
+    names: &[String],
+) -> BTreeMap<String, usize> {
+    let mut n = vec![0usize; names.len()];
+    for &m in &sim.particles.mat[..sim.particles.n_real] {
+        n[m as usize] += 1;
+    }
+    names
+        .iter()
+        .zip(n)
+        .filter(|(_, k)| *k > 0)
+        .map(|(s, k)| (s.clone(), k))
+        .collect()
+}
+
+/// Whether the run holds a gas and a non-gas material, so that gas can stray into water.
+pub fn can_stray<const D: usize>(sim: &Simulation<D>) -> bool {
+    let gas = sim.gas_materials();
+    let p = &sim.particles;
+    let (mut g, mut w) = (false, false);
+    for &m in &p.mat[..p.n_real] {
+        if gas[m as usize] {
+            g = true;
+        } else {
+            w = true;
+        }
+    }
+    g && w
+}
+
+/// Stray gas particles of the current state (module doc). Uses the neighbour grid of the
+/// last evaluation.
+pub fn stray_gas<const D: usize>(sim: &Simulation<D>) -> usize {
+    let gas = sim.gas_materials();
+    let p = &sim.particles;
+    let k = 2 * D;
+    let mut near: Vec<(f64, bool)> = Vec::with_capacity(64);
+    (0..p.n_real)
+        .filter(|&i| gas[p.mat[i] as usize])
+        .filter(|&i| {
+            near.clear();
+            sim.grid.for_each_within(&p.x[i], 2.0 * p.h[i], |j, _, r2| {
+                if j != i && j < p.n_real {
+                    near.push((r2, gas[p.mat[j] as usize]));
+                }
+            });
+            if near.len() < k {
+                return false;
+            }
+            near.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
+            near[..k].iter().all(|&(_, is_gas)| !is_gas)
+        })
+        .count()
+}
+
+/// The largest `m_j / m_i` over the real pairs with `|x_i - x_j| < 2 h_i`, with the
+/// materials of `j` (heavier) and `i` (lighter); `(1, 0, 0)` for a single particle.
+pub fn max_neighbour_mass_ratio<const D: usize>(sim: &Simulation<D>) -> (f64, u16, u16) {
+    let p = &sim.particles;
+    let mut best = (1.0, 0u16, 0u16);
+    if let Some(&m) = p.mat[..p.n_real].first() {
+        best = (1.0, m, m);
+    }
+    for i in 0..p.n_real {
+        let mi = p.m[i];
+        sim.grid.for_each_within(&p.x[i], 2.0 * p.h[i], |j, _, _| {
+            if j < p.n_real && p.m[j] > best.0 * mi {
+                best = (p.m[j] / mi, p.mat[j], p.mat[i]);
+            }
+        });
+    }
+    best
+}
+
+impl ResolutionSummary {
+    /// Takes a sample of the neighbour mass ratio and, where `stray`, of the stray gas;
+    /// returns the stray count (0 without `stray`).
+    pub fn sample<const D: usize>(
+        &mut self,
+        sim: &Simulation<D>,
+        names: &[String],
+        stray: bool,
+    ) -> usize {
+        self.sample_ratio(sim, names);
+        if !stray {
+            return 0;
+        }
+        let count = stray_gas(sim);
+        if self.stray_max.is_none_or(|m| count > m.count) {
+            self.stray_max = Some(StraySample { t: sim.t, count });
+        }
+        count
+    }
+
+    /// Takes a sample of the neighbour mass ratio.
+    pub fn sample_ratio<const D: usize>(&mut self, sim: &Simulation<D>, names: &[String]) {
+        let (ratio, heavy, light) = max_neighbour_mass_ratio(sim);
+        if ratio > self.max_neighbour_mass_ratio.ratio {
+            let name = |m: u16| names.get(m as usize).cloned().unwrap_or_default();
+            self.max_neighbour_mass_ratio = MassRatio {
+                ratio,
+                t: sim.t,
+                heavy: name(heavy),
+                light: name(light),
+            };
+        }
+    }
+
+    /// The largest stray count sampled over the run (0 when none was taken).
+    pub fn max_stray(&self) -> usize {
+        self.stray_max.map_or(0, |s| s.count)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::setup::case::CaseSource;
+
+    /// A 2D water box (spacing 1 cm, 20 x 20) holding one lone air site at (0.055, 0.055)
+    /// and a 2 x 2 air island at (0.13-0.15, 0.13-0.15); the air at half the water's
+    /// spacing-density so that the masses differ.
+    fn sim() -> Simulation<2> {
+        let text = r#"name = "mixing"
+dimension = 2
+[domain]
+min = [0.0, 0.0]
+max = [0.2, 0.2]
+[time]
+end = 1e-6
+[particles]
+spacing = 0.01
+[[regions]]
+material = "air"
+shape = { type = "box", min = [0.05, 0.05], max = [0.06, 0.06] }
+[[regions]]
+material = "air"
+shape = { type = "box", min = [0.13, 0.13], max = [0.15, 0.15] }
+rho = 2.0
+[[regions]]
+material = "water"
+shape = { type = "box", min = [0.0, 0.0], max = [0.2, 0.2] }
+"#;
+        let src = CaseSource {
+            file: "mixing.toml".into(),
+            text: text.into(),
+        };
+        let case = src.parse(&[]).unwrap();
+        let mut sim = src.build::<2>(&case).unwrap().sim;
+        sim.evaluate();
+        sim
+    }
+
+    #[test]
+    fn only_the_lone_gas_particle_is_stray() {
+        let s = sim();
+        let names: Vec<String> = s.materials.iter().map(|m| m.name.clone()).collect();
+        let n = particles_by_material(&s, &names);
+        assert_eq!(n["air"], 5);
+        assert_eq!(n["water"], 395);
+        assert!(can_stray(&s));
+        // the island's particles each have two air and two water particles nearest
+        assert_eq!(stray_gas(&s), 1);
+    }
+
+    #[test]
+    fn mass_ratio_is_the_brute_force_maximum() {
+        let s = sim();
+        let p = &s.particles;
+        let mut best = 1.0f64;
+        for i in 0..p.n_real {
+            for j in 0..p.n_real {
+                let r2: f64 = (0..2).map(|k| (p.x[i][k] - p.x[j][k]).powi(2)).sum();
+                if r2 < 4.0 * p.h[i] * p.h[i] {
+                    best = best.max(p.m[j] / p.m[i]);
+                }
+            }
+        }
+        let (ratio, heavy, light) = max_neighbour_mass_ratio(&s);
+        assert_eq!(ratio, best);
+        // water (1000 kg/m^3) against the 1 kg/m^3 air: exactly 1000
+        assert!((ratio - 1000.0).abs() < 1e-9, "{ratio}");
+        assert_eq!(s.materials[heavy as usize].name, "water");
+        assert_eq!(s.materials[light as usize].name, "air");
+    }
+}
