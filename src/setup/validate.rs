@@ -461,6 +461,30 @@ mod tests {
     }
 
     #[test]
+    fn riemann_scheme_takes_continuity_or_gas_number_density() {
+        // free-air-sphere: the Riemann scheme in quasi-1D spherical geometry
+        let s = CaseSource::resolve("free-air-sphere").unwrap();
+        assert!(s.parse(&[]).is_ok());
+        assert!(s.parse(&["scheme.density=gas_number".into()]).is_ok());
+        for bad in ["summation", "hybrid"] {
+            let e = s.parse(&[format!("scheme.density={bad}")]).unwrap_err();
+            assert_eq!(e.key, "scheme.density", "{e}");
+        }
+    }
+
+    #[test]
+    fn perturbation_amplitude_is_checked() {
+        let s = CaseSource::resolve("sod").unwrap();
+        assert!(s.parse(&["particles.perturbation=1e-12".into()]).is_ok());
+        for bad in ["0.5", "-1e-12", "nan"] {
+            let e = s
+                .parse(&[format!("particles.perturbation={bad}")])
+                .unwrap_err();
+            assert_eq!(e.key, "particles.perturbation", "{e}");
+        }
+    }
+
+    #[test]
     fn gas_number_density_needs_its_partner_forms() {
         let s = CaseSource::resolve("chamber-air").unwrap();
         assert!(s.parse(&["scheme.density=gas_number".into()]).is_ok());

@@ -109,26 +109,30 @@ pub fn sum_density<const D: usize>(
 /// A material with a finite `liquid_cap[mat]` (kg/m^3) only gets the floor, and never above
 /// the cap (its reference density, where the liquid's pressure is about zero). A material
 /// marked in `number[mat]` takes its number density outright ([`DensityMode::GasNumber`]).
+/// In quasi-1D geometry (`geo`, the factors `g` of the planar density `g rho`) each sum is
+/// the planar one divided by `g`.
 pub fn hybrid_targets<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     liquid_cap: &[f64],
     number: &[bool],
     mode: PairKernel,
+    geo: Option<&[f64]>,
 ) -> Vec<(f64, bool)> {
     (0..p.n_real)
         .into_par_iter()
         .with_min_len(128)
         .map(|i| {
             let mi = p.mat[i];
+            let g = geo.map_or(1.0, |g| g[i]);
             if number.get(mi as usize).copied().unwrap_or(false) {
-                return (number_density_of(p, nl, i, mode), true);
+                return (number_density_of(p, nl, i, mode) / g, true);
             }
             let cap = liquid_cap.get(mi as usize).copied().unwrap_or(f64::NAN);
             if cap.is_finite() {
-                return (same_material_sums(p, nl, i, mode).0.min(cap), false);
+                return ((same_material_sums(p, nl, i, mode).0 / g).min(cap), false);
             }
-            let sum = same_material_sums(p, nl, i, mode).0;
+            let sum = same_material_sums(p, nl, i, mode).0 / g;
             (sum, nl.of(i).iter().all(|&j| p.mat[j as usize] == mi))
         })
         .collect()
@@ -299,7 +303,7 @@ impl DensityPlan {
             }
             DensityPlan::Hybrid { gas_number } => {
                 let number: Vec<bool> = mats.gas.iter().map(|&g| gas_number && g).collect();
-                *targets = hybrid_targets(p, nl, &mats.caps(f64::NAN), &number, pair);
+                *targets = hybrid_targets(p, nl, &mats.caps(f64::NAN), &number, pair, geo);
                 let n = p.n_real;
                 Some(apply_hybrid(&mut p.rho[..n], targets))
             }

@@ -147,10 +147,12 @@ impl SchemeParams {
             );
         }
         if geometry != Geometry::Planar {
-            if self.density != DensityMode::Continuity {
+            let riemann_number =
+                self.kind == SchemeKind::Riemann && self.density == DensityMode::GasNumber;
+            if self.density != DensityMode::Continuity && !riemann_number {
                 return err(
                     "scheme.density",
-                    "quasi-1D geometry needs the continuity density".into(),
+                    "quasi-1D geometry needs the continuity density (the Riemann scheme also takes \"gas_number\")".into(),
                 );
             }
             if self.momentum == MomentumForm::Volume {
