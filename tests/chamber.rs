@@ -8,16 +8,17 @@ use blastsph::job::sweep::{self, Point};
 use blastsph::measure::summary::{Status, Summary};
 use blastsph::setup::case::CaseSource;
 
-/// Cells per axis of the quarter chamber in these tests (the paper: 100).
-const CELLS: usize = 50;
+/// Cells per axis of the quarter chamber in these tests (the paper: 100; 40 so that the
+/// long suite stays within CI's time: the three runs at 50 x 50 took 13 minutes of the
+/// 32 that CI took on 2026-12-15; `blastsph paper --quick` runs the chamber at 50 x 50).
+const CELLS: usize = 40;
 /// Shield thicknesses (units of the charge half-thickness 0.025 m) tested: the paper's
 /// contact shields that this grid resolves with at least three particles across (its cells
-/// are about 8 mm wide at the charge; the paper's 0.4 and 0.8, 10 and 20 mm, get one and
-/// two particles, and measured on this grid with the previous hybrid scheme they raised
-/// the nearest gauge's peak: 76 and 60 bar against 57 bar without water; `blastsph paper`
-/// runs them at 100 x 100). The paper's 1.4 is left to `blastsph paper`, to keep the long
-/// suite short.
-const WATER: [f64; 2] = [1.0, 1.8];
+/// are about 10 mm wide at the charge, so 1.4 and 1.8, 35 and 45 mm, get 3.4 and 4.4
+/// particles; the paper's 0.4 and 0.8, 10 and 20 mm, would get one and two, and measured at
+/// 50 x 50 with the previous hybrid scheme they raised the nearest gauge's peak: 76 and 60
+/// bar against 57 bar without water; `blastsph paper` runs them at 100 x 100).
+const WATER: [f64; 2] = [1.4, 1.8];
 
 fn runs() -> (Summary, Vec<Summary>) {
     let out = std::env::temp_dir().join(format!("blastsph-chamber-test-{}", std::process::id()));
