@@ -109,7 +109,7 @@ fn water_mitigates_the_blast_in_the_chamber() {
     // in principle. An estimate: 1 cm more water costs the shock about 2-3 us (at an
     // assumed 3-5 km/s in the water) and shortens the air path in front of the shield by
     // 1 cm, about 5 us for the air shock driven by the shell (measured at 1.5-1.8 km/s; the
-    // air shock at about 2 km/s). On this grid the smeared front of the air next to the
+    // air shock at about 2 km/s). On a grid this coarse the smeared front of the air next to the
     // water decides (measured at 50 x 50: 20.3 / 22.7 / 19.7 us behind water 1.0 / 1.4 / 1.8, which is why
     // gauge A's arrivals are not ordered among the shields).
     let n = air.gauges.len();
