@@ -38,7 +38,9 @@
 //! density falls, and pairs of products particles ran to zero density).
 //!
 //! The density is integrated per particle (continuity, with the floor of
-//! [`super::DensityPlan::Floor`]), so a material interface stays sharp.
+//! [`super::DensityPlan::Floor`]), so a material interface stays sharp; with `density =
+//! "gas_number"` the gases take their number density instead (experimental, measured in
+//! docs/multimaterial.md section 7).
 
 use super::{pair_grad, GeoFactors, Limiter, Rates, SchemeParams};
 use crate::engine::neighbors::NeighbourList;
