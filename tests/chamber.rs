@@ -9,8 +9,10 @@ use blastsph::measure::summary::{Status, Summary};
 use blastsph::setup::case::CaseSource;
 
 /// Cells per axis of the quarter chamber in these tests (the paper: 100; 40 so that the
-/// long suite stays within CI's time: the three runs at 50 x 50 took 13 minutes of the
-/// 32 that CI took on 2026-12-15; `blastsph paper --quick` runs the chamber at 50 x 50).
+/// long suite stays within CI's time: with the three runs at 50 x 50 the long chamber
+/// tests took 1216 s of a 37-minute fresh-clone CI on 2026-12-15, other work sharing the
+/// cores; at 40 x 40, 553 s of 20.5 minutes; `blastsph paper --quick` runs the chamber at
+/// 50 x 50).
 const CELLS: usize = 40;
 /// Shield thicknesses (units of the charge half-thickness 0.025 m) tested: the paper's
 /// contact shields that this grid resolves with at least three particles across (its cells
