@@ -75,6 +75,13 @@ fn print_summary(s: &Summary, out: &Path) {
         ),
         None => println!(),
     }
+    println!("  time by phase: {}", s.timing.shares());
+    let limits: Vec<String> = s
+        .step_limiters
+        .iter()
+        .map(|(k, l)| format!("{k} {} (mean {:.2e} s)", l.steps, l.mean_dt))
+        .collect();
+    println!("  steps set by: {}", limits.join(", "));
     // the verification block as it is in summary.json, one key a line
     if let Some(serde_json::Value::Object(v)) = s
         .verification

@@ -17,10 +17,11 @@
 //! ([`crate::engine::geometry`]).
 
 use crate::engine::boundary::{self, Plane, WallRepulsion};
-use crate::engine::neighbors::{self, Grid, NeighbourList};
+use crate::engine::neighbors::{self, Candidates, Grid, NeighbourList};
 use crate::engine::particles::Particles;
 use crate::engine::refine::{self, RefineParams};
 use crate::engine::smoothing::{self, SmoothingMode, SmoothingParams};
+use crate::engine::timing::{Lap, PhaseTimes};
 use crate::physics::detonation;
 use crate::physics::eos::EquationOfState;
 use crate::physics::material::Material;
@@ -97,8 +98,14 @@ pub struct Simulation<const D: usize> {
     pub h_max: f64,
     /// Interacting pairs of the real particles at the current state.
     pub neighbours: NeighbourList,
+    /// Candidate partners of the smoothing-length correction (adaptive `h`).
+    cands: Candidates,
+    /// Whether `cands` holds this evaluation's candidates.
+    cands_valid: bool,
     /// Pair interactions in the last evaluation.
     pub pairs: u64,
+    /// Wall-clock seconds spent in each phase of the step so far.
+    pub timing: PhaseTimes,
     scratch: Vec<f64>,
     h_old: Vec<f64>,
     v_half: Vec<Vector<D>>,
@@ -149,7 +156,10 @@ impl<const D: usize> Simulation<D> {
             grid: Grid::default(),
             h_max: 0.0,
             neighbours: NeighbourList::default(),
+            cands: Candidates::default(),
+            cands_valid: false,
             pairs: 0,
+            timing: PhaseTimes::default(),
             scratch: Vec::new(),
             h_old: Vec::new(),
             v_half: Vec::new(),
@@ -256,10 +266,18 @@ impl<const D: usize> Simulation<D> {
 
     /// Copies the sources' state into the ghosts and rebuilds the neighbour lists.
     fn refresh_neighbours(&mut self) {
+        let mut lap = Lap::start();
         boundary::refresh_ghosts(&mut self.particles);
         self.h_max = self.particles.h.iter().cloned().fold(0.0, f64::max);
+        self.timing.ghosts_s += lap.lap();
         let p = &self.particles;
-        self.neighbours.rebuild(&self.grid, &p.x, &p.h, p.n_real);
+        if self.cands_valid {
+            self.neighbours
+                .rebuild_from(&self.grid, &self.cands, &p.x, &p.h, p.n_real);
+        } else {
+            self.neighbours.rebuild(&self.grid, &p.x, &p.h, p.n_real);
+        }
+        self.timing.neighbours_s += lap.lap();
     }
 
     /// Largest `h` among real and fixed particles.
@@ -290,44 +308,63 @@ impl<const D: usize> Simulation<D> {
             .fold(self.h_max_own(), f64::max)
             .max(f64::MIN_POSITIVE);
         let reach = 2.0 * grow * h_old_max;
+        let mut lap = Lap::start();
         self.update_eos();
+        self.timing.eos_s += lap.lap();
         boundary::build_ghosts(&mut self.particles, &self.planes, reach);
+        self.timing.ghosts_s += lap.lap();
         let cell = neighbors::cell_size(&self.particles.h);
         self.grid.rebuild(&self.particles.x, cell);
+        self.cands_valid = false;
+        self.timing.grid_s += lap.lap();
         // the scheme decides how the density is updated; the loop follows its plan
         let plan = self.scheme.density_plan(self.step);
         self.density_plan = plan;
         match self.smoothing.mode {
             SmoothingMode::Adaptive => {
+                smoothing::gather_candidates(
+                    &mut self.cands,
+                    &self.grid,
+                    &self.particles.x,
+                    &self.h_old,
+                    &self.smoothing,
+                );
+                self.timing.neighbours_s += lap.lap();
+                self.cands_valid = true;
                 let hits = smoothing::correct(
                     &mut self.particles,
-                    &self.grid,
+                    &self.cands,
                     &self.h_old,
                     &self.smoothing,
                     self.scheme.gas_mask,
                 );
                 self.counters.h_bound_hits += hits as u64;
+                self.timing.smoothing_s += lap.lap();
             }
             SmoothingMode::Density => {
                 // with a kernel-sum density: two fixed-point sweeps rho(h) -> h(rho)
                 for _ in 0..if plan.is_sum() { 2 } else { 1 } {
                     if let DensityPlan::Sum(mode) = plan {
                         self.refresh_neighbours();
+                        lap.lap();
                         scheme::sum_density(
                             mode,
                             &mut self.particles,
                             &self.neighbours,
                             self.scheme.pair_kernel,
                         );
+                        self.timing.density_s += lap.lap();
                     }
                     let hits =
                         smoothing::from_density(&mut self.particles, &self.h_old, &self.smoothing);
                     self.counters.h_bound_hits += hits as u64;
+                    self.timing.smoothing_s += lap.lap();
                 }
             }
             SmoothingMode::Fixed => {}
         }
         self.refresh_neighbours();
+        lap.lap();
         let gas = self.gas_materials();
         let rho0: Vec<Option<f64>> = self.materials.iter().map(|m| m.rho0).collect();
         let quasi_1d = self.update_geo();
@@ -346,6 +383,7 @@ impl<const D: usize> Simulation<D> {
             self.update_eos();
             boundary::refresh_ghosts(&mut self.particles);
         }
+        self.timing.density_s += lap.lap();
         let geo = quasi_1d.then(|| scheme::GeoFactors {
             n: self.geometry.n(),
             g: &self.geo,
@@ -357,6 +395,7 @@ impl<const D: usize> Simulation<D> {
             &mut self.scratch,
             &mut self.rates,
         );
+        self.timing.rates_s += lap.lap();
         self.wall.apply(
             &self.planes,
             &self.particles,
@@ -372,6 +411,7 @@ impl<const D: usize> Simulation<D> {
             &mut self.rates,
         );
         self.pairs = self.rates.iter().map(|r| r.pairs as u64).sum();
+        self.timing.walls_s += lap.lap();
         self.evaluated = true;
     }
 
@@ -399,7 +439,9 @@ impl<const D: usize> Simulation<D> {
     pub fn advance(&mut self, dt_limit: f64) -> Result<f64, Unphysical> {
         let dt = self.step_once(dt_limit)?;
         if self.refine.split && self.geometry == scheme::Geometry::Planar {
+            let mut lap = Lap::start();
             self.refine_particles();
+            self.timing.refine_s += lap.lap();
         }
         Ok(dt)
     }
@@ -409,6 +451,7 @@ impl<const D: usize> Simulation<D> {
         if !self.evaluated {
             self.evaluate();
         }
+        let mut lap = Lap::start();
         let (dt_stable, who, why) = self.stable_dt_limiter();
         if self.dt_first == 0.0 {
             self.dt_first = dt_stable;
@@ -471,7 +514,9 @@ impl<const D: usize> Simulation<D> {
         self.step += 1;
         self.dt = dt;
         self.check()?;
+        self.timing.step_s += lap.lap();
         self.evaluate();
+        lap.lap();
         let p = &mut self.particles;
         let mut clipped = 0;
         let mut clip_energy = 0.0;
@@ -502,6 +547,7 @@ impl<const D: usize> Simulation<D> {
             scheme::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
         }
         self.check()?;
+        self.timing.step_s += lap.lap();
         Ok(dt)
     }
 

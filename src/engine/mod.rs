@@ -18,3 +18,4 @@ pub mod particles;
 pub mod refine;
 pub mod smoothing;
 pub mod step_control;
+pub mod timing;

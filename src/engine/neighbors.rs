@@ -14,8 +14,10 @@
 //!
 //! The grid is a counting sort of particles into cubic cells of side `cell` (twice the
 //! median `h`); positions are stored again in cell order so that the candidate scan reads
-//! contiguous memory. A query of radius `R` scans `ceil(R/cell)` cells each way. Each step
-//! the interacting pairs are stored once in a [`NeighbourList`] that the pair loops use.
+//! contiguous memory. A query of radius `R` scans the cells that the ball of radius `R`
+//! overlaps. Each step the smoothing-length correction gathers [`Candidates`] once per
+//! real particle, and the interacting pairs are filtered from them into a
+//! [`NeighbourList`] that the pair loops use.
 
 use crate::vector::Vector;
 
@@ -149,7 +151,7 @@ impl<const D: usize> Grid<D> {
     }
 
     /// Calls `f(j, dx, r2)` for every particle `j` with `|q - x_j|^2 < radius^2`, where
-    /// `dx = q - x_j`, scanning `ceil(radius / cell)` cells each way. Deterministic order
+    /// `dx = q - x_j`, scanning the cells that the ball overlaps. Deterministic order
     /// (cell order).
     #[inline(always)]
     pub fn for_each_within<F: FnMut(usize, Vector<D>, f64)>(
@@ -159,28 +161,21 @@ impl<const D: usize> Grid<D> {
         mut f: F,
     ) {
         let r2max = radius * radius;
-        // ceil without a libm call (baseline x86-64 has no rounding instruction)
-        let rc = radius * self.inv_cell;
-        let reach = {
-            let k = rc as u64 as f64;
-            if k < rc {
-                k + 1.0
-            } else {
-                k.max(1.0)
-            }
-        };
+        // the cells that the ball of `radius` around q overlaps: every point within
+        // `radius` of q lies in cells floor(c - R) ..= floor(c + R) along each axis (cell
+        // units, truncation = floor for values >= 0); a small margin covers rounding
+        let rc = radius * self.inv_cell * (1.0 + 1e-12);
         let mut lo = [0usize; D];
         let mut hi = [0usize; D];
         for k in 0..D {
+            // every particle's cell coordinate lies in [0, dims)
             let c = (q[k] - self.origin[k]) * self.inv_cell;
-            let top = (self.dims[k] - 1) as f64;
-            let a = (c - reach).max(0.0);
-            let b = (c + reach).min(top);
-            if b < 0.0 || a > top {
+            let (a, b) = (c - rc, c + rc);
+            if b < 0.0 || a >= self.dims[k] as f64 {
                 return;
             }
-            lo[k] = a as usize;
-            hi[k] = b as usize;
+            lo[k] = a.max(0.0) as usize;
+            hi[k] = (b as usize).min(self.dims[k] - 1);
         }
         // Odometer over the cell block; the innermost axis 0 is contiguous in memory.
         let mut idx = lo;
@@ -236,30 +231,161 @@ pub fn cell_size(h: &[f64]) -> f64 {
     2.0 * *m
 }
 
-/// Interacting pairs of every real particle as a compressed list: `list[start[i]..start[i+1]]`
-/// are the neighbours `j != i` of real particle `i` (real, fixed or ghost), in a fixed
-/// order. Built from each particle's own-support gather `r < 2 h_k` closed under symmetry,
-/// which is exactly the convention `r < 2 max(h_i, h_j)`.
+/// Particles per parallel work unit of the gathers (and per storage chunk).
+const CHUNK: usize = 512;
+
+impl<const D: usize> Grid<D> {
+    /// Cell of a point, as its linear index.
+    #[inline(always)]
+    pub fn cell_index(&self, p: &Vector<D>) -> usize {
+        self.cell_of(p)
+    }
+
+    /// Number of cells.
+    pub fn cells(&self) -> usize {
+        self.start.len() - 1
+    }
+
+    /// The smallest of `per_cell` over the cells that the ball of `radius` around `q`
+    /// overlaps (infinite where it overlaps none).
+    pub fn min_over_ball(&self, q: &Vector<D>, radius: f64, per_cell: &[f64]) -> f64 {
+        let rc = radius * self.inv_cell * (1.0 + 1e-12);
+        let mut lo = [0usize; D];
+        let mut hi = [0usize; D];
+        for k in 0..D {
+            let c = (q[k] - self.origin[k]) * self.inv_cell;
+            let (a, b) = (c - rc, c + rc);
+            if b < 0.0 || a >= self.dims[k] as f64 {
+                return f64::INFINITY;
+            }
+            lo[k] = a.max(0.0) as usize;
+            hi[k] = (b as usize).min(self.dims[k] - 1);
+        }
+        let mut best = f64::INFINITY;
+        let mut idx = lo;
+        loop {
+            let mut base = 0;
+            for k in 1..D {
+                base += idx[k] * self.strides[k];
+            }
+            for v in &per_cell[base + lo[0]..=base + hi[0]] {
+                best = best.min(*v);
+            }
+            let mut k = 1;
+            loop {
+                if k >= D {
+                    return best;
+                }
+                if idx[k] < hi[k] {
+                    idx[k] += 1;
+                    break;
+                }
+                idx[k] = lo[k];
+                k += 1;
+            }
+        }
+    }
+}
+
+/// One work unit's share of a compressed list: the entries of its particles and where
+/// each particle's entries start.
+#[derive(Debug, Clone, Default)]
+struct Chunk<T> {
+    off: Vec<u32>,
+    items: Vec<T>,
+}
+
+/// Candidate partners of every real particle within a radius of its own choosing, with
+/// their squared distances, gathered once per step from the grid: the smoothing-length
+/// correction counts within them and the pair list is filtered from them.
+#[derive(Debug, Clone, Default)]
+pub struct Candidates {
+    chunks: Vec<Chunk<(u32, f64)>>,
+    /// Gather radius of each real particle, m.
+    radius: Vec<f64>,
+}
+
+impl Candidates {
+    /// Gathers, for each real particle `i < n_real`, every particle `j` (self included)
+    /// with `|x_i - x_j| < radius(i)`, in cell order.
+    pub fn gather<const D: usize>(
+        &mut self,
+        grid: &Grid<D>,
+        x: &[Vector<D>],
+        n_real: usize,
+        radius: impl Fn(usize) -> f64 + Sync,
+    ) {
+        use rayon::prelude::*;
+        self.radius.clear();
+        self.radius.extend((0..n_real).map(&radius));
+        let nch = n_real.div_ceil(CHUNK);
+        self.chunks.resize(nch, Chunk::default());
+        let radii = &self.radius;
+        self.chunks.par_iter_mut().enumerate().for_each(|(c, ch)| {
+            ch.off.clear();
+            ch.items.clear();
+            ch.off.push(0);
+            for i in c * CHUNK..((c + 1) * CHUNK).min(n_real) {
+                grid.for_each_within(&x[i], radii[i], |j, _, r2| {
+                    ch.items.push((j as u32, r2));
+                });
+                ch.off.push(ch.items.len() as u32);
+            }
+        });
+    }
+
+    /// The candidates `(j, r^2)` of real particle `i` (self included).
+    #[inline(always)]
+    pub fn of(&self, i: usize) -> &[(u32, f64)] {
+        let ch = &self.chunks[i / CHUNK];
+        let k = i % CHUNK;
+        &ch.items[ch.off[k] as usize..ch.off[k + 1] as usize]
+    }
+
+    /// The gather radius of real particle `i`, m.
+    #[inline(always)]
+    pub fn radius(&self, i: usize) -> f64 {
+        self.radius[i]
+    }
+}
+
+/// Interacting pairs of every real particle as a compressed list: `of(i)` are the
+/// neighbours `j != i` of real particle `i` (real, fixed or ghost) with
+/// `r_ij < 2 max(h_i, h_j)`, in a fixed order (the same for any thread count).
+///
+/// Built from the [`Candidates`] of each real particle (everything within its gather
+/// radius `R_i >= 2 h_i`, in cell order), filtered by the convention, plus the pairs that
+/// lie beyond `R_i` but within `2 h_j` of a larger partner `j`. Only the particles whose
+/// support can exceed the gather radius of a real particle nearby search for those
+/// (a particle whose `2 h_j` is below the smallest `R` of the cells its support overlaps
+/// cannot have any): in a smooth flow almost none, beside a large-`h` region its rim.
 #[derive(Debug, Clone, Default)]
 pub struct NeighbourList {
-    pub start: Vec<u32>,
-    pub list: Vec<u32>,
+    chunks: Vec<Chunk<u32>>,
+    /// Candidates of the lists built without given candidates (radius `2 h_i`).
+    own: Candidates,
+    /// Per grid cell, the smallest gather radius of the real particles in it.
+    r_min: Vec<f64>,
     extra: Vec<Vec<u32>>,
+    pairs: usize,
 }
 
 impl NeighbourList {
     /// Neighbours of real particle `i`.
     #[inline(always)]
     pub fn of(&self, i: usize) -> &[u32] {
-        &self.list[self.start[i] as usize..self.start[i + 1] as usize]
+        let ch = &self.chunks[i / CHUNK];
+        let k = i % CHUNK;
+        &ch.items[ch.off[k] as usize..ch.off[k + 1] as usize]
     }
 
     /// Number of pairs stored (each pair counted from both real sides).
     pub fn pairs(&self) -> usize {
-        self.list.len()
+        self.pairs
     }
 
-    /// Rebuilds the lists for `x`, `h` (all particles) with `n_real` real particles first.
+    /// Rebuilds the lists for `x`, `h` (all particles) with `n_real` real particles first,
+    /// gathering candidates within `2 h_i`.
     pub fn rebuild<const D: usize>(
         &mut self,
         grid: &Grid<D>,
@@ -267,56 +393,80 @@ impl NeighbourList {
         h: &[f64],
         n_real: usize,
     ) {
+        let mut own = std::mem::take(&mut self.own);
+        own.gather(grid, x, n_real, |i| 2.0 * h[i] * (1.0 + 1e-12));
+        self.rebuild_from(grid, &own, x, h, n_real);
+        self.own = own;
+    }
+
+    /// Rebuilds the lists from `cands`, gathered at the same positions with radii of at
+    /// least `2 h_i`.
+    pub fn rebuild_from<const D: usize>(
+        &mut self,
+        grid: &Grid<D>,
+        cands: &Candidates,
+        x: &[Vector<D>],
+        h: &[f64],
+        n_real: usize,
+    ) {
         use rayon::prelude::*;
+        // the pairs beyond a real particle's gather radius, found from the larger side:
+        // particle j must search only if a real m with R_m <= r_mj < 2 h_j can exist
+        self.r_min.clear();
+        self.r_min.resize(grid.cells(), f64::INFINITY);
+        for i in 0..n_real {
+            let c = grid.cell_index(&x[i]);
+            self.r_min[c] = self.r_min[c].min(cands.radius(i));
+        }
+        let r_min = &self.r_min;
         let n = x.len();
-        // own-support gathers of every particle; non-real particles keep real partners only
-        const CHUNK: usize = 512;
-        let gathers: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(CHUNK))
+        let found: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
-                let mut off = Vec::with_capacity(CHUNK + 1);
-                let mut l = Vec::with_capacity(CHUNK * 24);
-                off.push(0u32);
-                for k in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                    let real = k < n_real;
-                    grid.for_each_within(&x[k], 2.0 * h[k], |j, _, _| {
-                        if j != k && (real || j < n_real) {
-                            l.push(j as u32);
+                let mut out = Vec::new();
+                for j in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                    let reach = 2.0 * h[j];
+                    if reach < grid.min_over_ball(&x[j], reach, r_min) {
+                        continue;
+                    }
+                    grid.for_each_within(&x[j], reach, |m, _, r2| {
+                        // the same r2 as in m's gather: (a - b)^2 = (b - a)^2 exactly
+                        if m < n_real && m != j {
+                            let rm = cands.radius(m);
+                            if r2 >= rm * rm {
+                                out.push((m as u32, j as u32));
+                            }
                         }
                     });
-                    off.push(l.len() as u32);
                 }
-                (off, l)
+                out
             })
             .collect();
-        // symmetric closure: k found m (r < 2 h_k) but m did not find k (r >= 2 h_m)
         self.extra.resize(n_real, Vec::new());
         self.extra.iter_mut().for_each(|e| e.clear());
-        for (c, (off, l)) in gathers.iter().enumerate() {
-            for (kk, w) in off.windows(2).enumerate() {
-                let k = c * CHUNK + kk;
-                for &m in &l[w[0] as usize..w[1] as usize] {
-                    let m = m as usize;
-                    if m < n_real {
-                        let r2 = crate::vector::norm2(&crate::vector::sub(&x[k], &x[m]));
-                        if r2 >= 4.0 * h[m] * h[m] {
-                            self.extra[m].push(k as u32);
-                        }
+        for (m, j) in found.into_iter().flatten() {
+            self.extra[m as usize].push(j);
+        }
+        let nch = n_real.div_ceil(CHUNK);
+        self.chunks.resize(nch, Chunk::default());
+        let extra = &self.extra;
+        self.chunks.par_iter_mut().enumerate().for_each(|(c, ch)| {
+            ch.off.clear();
+            ch.items.clear();
+            ch.off.push(0);
+            for i in c * CHUNK..((c + 1) * CHUNK).min(n_real) {
+                let hi = h[i];
+                for &(j, r2) in cands.of(i) {
+                    let hm = hi.max(h[j as usize]);
+                    if j as usize != i && r2 < 4.0 * hm * hm {
+                        ch.items.push(j);
                     }
                 }
+                ch.items.extend_from_slice(&extra[i]);
+                ch.off.push(ch.items.len() as u32);
             }
-        }
-        self.start.clear();
-        self.list.clear();
-        self.start.push(0);
-        for i in 0..n_real {
-            let (off, l) = &gathers[i / CHUNK];
-            let kk = i % CHUNK;
-            self.list
-                .extend_from_slice(&l[off[kk] as usize..off[kk + 1] as usize]);
-            self.list.extend_from_slice(&self.extra[i]);
-            self.start.push(self.list.len() as u32);
-        }
+        });
+        self.pairs = self.chunks.iter().map(|c| c.items.len()).sum();
     }
 }
 

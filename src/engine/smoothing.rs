@@ -8,8 +8,9 @@
 //! value at the start of the step and to `[h_min, h_max]`; every time a bound bites it is
 //! counted (docs/pitfalls.md).
 
-use crate::engine::neighbors::Grid;
+use crate::engine::neighbors::{Candidates, Grid};
 use crate::engine::particles::Particles;
+use crate::vector::Vector;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -141,14 +142,34 @@ pub fn count_within<const D: usize>(grid: &Grid<D>, x: &[f64; D], h: f64) -> usi
     n
 }
 
+/// The largest `h` that [`correct`] can give a particle whose `h` was `h_old` at the start
+/// of the step, m: the radius of the candidates it needs is twice this.
+pub fn h_upper(prm: &SmoothingParams, h_old: f64) -> f64 {
+    prm.clamp(f64::INFINITY, h_old).0
+}
+
+/// Gathers the candidates that [`correct`] counts within: every particle within
+/// `2 h_upper(h_old_i)` of each real particle `i`.
+pub fn gather_candidates<const D: usize>(
+    cands: &mut Candidates,
+    grid: &Grid<D>,
+    x: &[Vector<D>],
+    h_old: &[f64],
+    prm: &SmoothingParams,
+) {
+    cands.gather(grid, x, h_old.len(), |i| {
+        2.0 * h_upper(prm, h_old[i]) * (1.0 + 1e-12)
+    });
+}
+
 /// Correction step of section 4.4 for all real particles. `h_old` is `h` at the start of
-/// the step; the grid must hold every particle and have cells of at least
-/// `2 grow max(h_old, h)`. The volume floor applies to the materials `k` with bit `k` of
+/// the step; `cands` are the candidates of [`gather_candidates`] at the current positions.
+/// The volume floor applies to the materials `k` with bit `k` of
 /// `floor_mask` set (the gases). Returns the number of particles for which a bound was
 /// applied.
 pub fn correct<const D: usize>(
     p: &mut Particles<D>,
-    grid: &Grid<D>,
+    cands: &Candidates,
     h_old: &[f64],
     prm: &SmoothingParams,
     floor_mask: u64,
@@ -156,14 +177,14 @@ pub fn correct<const D: usize>(
     let n0 = prm.target(D) as f64;
     let tol = (prm.tolerance * n0).max(0.5);
     let inv_d = 1.0 / D as f64;
-    let x = &p.x;
     let hs: Vec<(f64, bool)> = (0..p.n_real)
         .into_par_iter()
         .with_min_len(256)
         .map(|i| {
             let (mut h, mut hit) = prm.clamp(p.h[i], h_old[i]);
             for _ in 0..prm.max_iterations {
-                let n = count_within(grid, &x[i], h) as f64;
+                let r2max = 4.0 * h * h;
+                let n = cands.of(i).iter().filter(|c| c.1 < r2max).count() as f64;
                 if (n - n0).abs() <= tol {
                     break;
                 }
@@ -232,8 +253,11 @@ mod tests {
             max_iterations: 20,
             ..Default::default()
         };
+        let mut grid_cands = Candidates::default();
+        gather_candidates(&mut grid_cands, &grid, &base.x, &h_old, &prm);
+        let grid = &grid_cands;
         let mut p = base.clone();
-        correct(&mut p, &grid, &h_old, &prm, 1);
+        correct(&mut p, grid, &h_old, &prm, 1);
         let h_lattice = crate::physics::kernel::initial_h(2, prm.target(2), dx * dx, 1.0);
         assert!(
             p.h[centre] < 1.5 * h_lattice,
@@ -242,10 +266,10 @@ mod tests {
         );
         prm.volume_floor = true;
         let mut q = base.clone();
-        correct(&mut q, &grid, &h_old, &prm, 1);
+        correct(&mut q, grid, &h_old, &prm, 1);
         // not for a material outside the mask (a liquid)
         let mut r = base.clone();
-        correct(&mut r, &grid, &h_old, &prm, 0);
+        correct(&mut r, grid, &h_old, &prm, 0);
         assert!((r.h[centre] - p.h[centre]).abs() < 1e-15);
         assert!(
             (q.h[centre] - 5.0 * h_lattice).abs() < 1e-12 * h_lattice,

@@ -5,6 +5,7 @@ use crate::engine::integrate::Simulation;
 use crate::engine::neighbors::Grid;
 use crate::engine::particles::{Particles, Seed};
 use crate::engine::step_control::StepParams;
+use crate::engine::timing::PhaseTimes;
 use crate::physics::material;
 use std::time::Instant;
 
@@ -68,6 +69,8 @@ pub struct Throughput {
     pub pairs_per_s: f64,
     pub neighbour_builds_per_s: f64,
     pub pairs_per_particle: f64,
+    /// Seconds per phase over the measured steps.
+    pub phases: PhaseTimes,
 }
 
 /// Measures full SPH steps and the neighbour-grid build on a 2D lattice.
@@ -75,6 +78,7 @@ pub fn measure(n: usize, steps: usize) -> Throughput {
     let mut sim = lattice_2d(n);
     sim.evaluate();
     sim.advance(f64::INFINITY).unwrap();
+    let before = sim.timing;
     let t0 = Instant::now();
     let mut pairs = 0u64;
     for _ in 0..steps {
@@ -82,19 +86,17 @@ pub fn measure(n: usize, steps: usize) -> Throughput {
         pairs += sim.pairs;
     }
     let el = t0.elapsed().as_secs_f64();
+    let phases = sim.timing.minus(&before);
     let np = sim.particles.n_real;
     let mut g = Grid::<2>::default();
     let t1 = Instant::now();
     let reps = 10;
     let cell = crate::engine::neighbors::cell_size(&sim.particles.h);
+    let mut nl = crate::engine::neighbors::NeighbourList::default();
     for _ in 0..reps {
         g.rebuild(&sim.particles.x, cell);
-        let mut c = 0usize;
-        for i in 0..np {
-            c +=
-                crate::engine::smoothing::count_within(&g, &sim.particles.x[i], sim.particles.h[i]);
-        }
-        std::hint::black_box(c);
+        nl.rebuild(&g, &sim.particles.x, &sim.particles.h, np);
+        std::hint::black_box(nl.pairs());
     }
     let el1 = t1.elapsed().as_secs_f64();
     Throughput {
@@ -103,6 +105,7 @@ pub fn measure(n: usize, steps: usize) -> Throughput {
         pairs_per_s: pairs as f64 / el,
         neighbour_builds_per_s: reps as f64 / el1,
         pairs_per_particle: pairs as f64 / (np * steps) as f64,
+        phases,
     }
 }
 
@@ -138,7 +141,7 @@ impl std::fmt::Display for LatticeBench {
         writeln!(
             f,
             "{:>10} {:>18} {:>18} {:>14} {:>18}",
-            "particles", "particle-steps/s", "pairs/s", "pairs/part.", "grid+count/s"
+            "particles", "particle-steps/s", "pairs/s", "pairs/part.", "grid+pairs/s"
         )?;
         for t in &self.rows {
             writeln!(
@@ -149,6 +152,14 @@ impl std::fmt::Display for LatticeBench {
                 t.pairs_per_s,
                 t.pairs_per_particle,
                 t.neighbour_builds_per_s
+            )?;
+        }
+        for t in &self.rows {
+            writeln!(
+                f,
+                "{:>10} time by phase: {}",
+                t.particles,
+                t.phases.shares()
             )?;
         }
         Ok(())

@@ -6,7 +6,7 @@ use crate::engine::integrate::{Simulation, Unphysical};
 use crate::job::run::{RunOptions, Running};
 use crate::measure::equilibrium::Watch;
 use crate::measure::mixing;
-use crate::measure::summary::{Status, Summary, Verification};
+use crate::measure::summary::{LimiterShare, Status, Summary, Verification};
 use crate::measure::verify::{self, GaugePeak};
 use crate::output::{csv, files};
 use crate::setup::schema::Case;
@@ -132,6 +132,11 @@ fn summary<const D: usize>(
             res.particles_final = mixing::particles_by_material(sim, &r.names);
             res
         },
+        timing: sim.timing,
+        // the first row is the initial state, before any step
+        step_limiters: LimiterShare::tally(
+            r.history.iter().skip(1).map(|h| (h.limiter.0, h.values[1])),
+        ),
         output_folder: opts.out.display().to_string(),
         settling: None,
         verification: None,

@@ -5,6 +5,7 @@
 //! back as NaN ([`nan_null`]); a quantity that may be missing is an `Option`.
 
 use crate::engine::integrate::Counters;
+use crate::engine::timing::PhaseTimes;
 use crate::measure::equilibrium::Reads;
 pub use crate::measure::mixing::ResolutionSummary;
 use crate::measure::verify::SlabMetrics;
@@ -98,6 +99,12 @@ pub struct Summary {
     /// particles at each snapshot ([`crate::measure::mixing`]).
     #[serde(default)]
     pub resolution: ResolutionSummary,
+    /// Wall-clock seconds by phase of the step ([`crate::engine::timing`]).
+    #[serde(default)]
+    pub timing: PhaseTimes,
+    /// Per step criterion (`cfl`, `wall`, ...): the steps it set and their mean size.
+    #[serde(default)]
+    pub step_limiters: BTreeMap<String, LimiterShare>,
     pub output_folder: String,
     /// Closed chambers and cases with an `[equilibrium]` table: the settling test.
     #[serde(flatten)]
@@ -105,6 +112,32 @@ pub struct Summary {
     /// Cases with a `[reference]`: the comparison with it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub verification: Option<Verification>,
+}
+
+/// The steps one step criterion set.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq)]
+pub struct LimiterShare {
+    /// Steps whose stable size it set.
+    pub steps: u64,
+    /// Their mean size, s.
+    #[serde(deserialize_with = "nan_null")]
+    pub mean_dt: f64,
+}
+
+impl LimiterShare {
+    /// Counts the steps `(criterion, dt)` by criterion.
+    pub fn tally<'a>(steps: impl Iterator<Item = (&'a str, f64)>) -> BTreeMap<String, Self> {
+        let mut m: BTreeMap<String, LimiterShare> = BTreeMap::new();
+        for (why, dt) in steps {
+            let e = m.entry(why.to_string()).or_default();
+            e.mean_dt += dt;
+            e.steps += 1;
+        }
+        for e in m.values_mut() {
+            e.mean_dt /= e.steps as f64;
+        }
+        m
+    }
 }
 
 impl Summary {
