@@ -280,14 +280,6 @@ impl<const D: usize> Simulation<D> {
         self.timing.neighbours_s += lap.lap();
     }
 
-    /// Largest `h` among real and fixed particles.
-    fn h_max_own(&self) -> f64 {
-        self.particles.h[..self.particles.n_fixed_end]
-            .iter()
-            .cloned()
-            .fold(0.0, f64::max)
-    }
-
     /// Builds ghosts and the grid, corrects `h`, and evaluates the rates at the current state.
     pub fn evaluate(&mut self) {
         // which materials are gases (the volume floor on h, the gas number density)
@@ -295,23 +287,24 @@ impl<const D: usize> Simulation<D> {
         if self.h_old.len() != self.particles.n_real {
             self.h_old = self.particles.h[..self.particles.n_real].to_vec();
         }
+        // the largest support 2h each real or fixed particle can have in this evaluation
+        // (h is bounded per step, engine::smoothing), which decides the ghosts needed
         let adaptive = self.smoothing.mode != SmoothingMode::Fixed;
-        let grow = if adaptive {
-            self.smoothing.grow.max(1.0)
-        } else {
-            1.0
-        };
-        let h_old_max = self
-            .h_old
-            .iter()
-            .cloned()
-            .fold(self.h_max_own(), f64::max)
-            .max(f64::MIN_POSITIVE);
-        let reach = 2.0 * grow * h_old_max;
+        let mut support = std::mem::take(&mut self.scratch);
+        support.clear();
+        let p = &self.particles;
+        support.extend((0..p.n_fixed_end).map(|i| {
+            if adaptive && i < p.n_real {
+                2.0 * p.h[i].max(smoothing::h_upper(&self.smoothing, self.h_old[i]))
+            } else {
+                2.0 * p.h[i]
+            }
+        }));
         let mut lap = Lap::start();
         self.update_eos();
         self.timing.eos_s += lap.lap();
-        boundary::build_ghosts(&mut self.particles, &self.planes, reach);
+        boundary::build_ghosts_within(&mut self.particles, &self.planes, &support);
+        self.scratch = support;
         self.timing.ghosts_s += lap.lap();
         let cell = neighbors::cell_size(&self.particles.h);
         self.grid.rebuild(&self.particles.x, cell);

@@ -429,15 +429,23 @@ impl NeighbourList {
                     if reach < grid.min_over_ball(&x[j], reach, r_min) {
                         continue;
                     }
-                    grid.for_each_within(&x[j], reach, |m, _, r2| {
-                        // the same r2 as in m's gather: (a - b)^2 = (b - a)^2 exactly
-                        if m < n_real && m != j {
+                    // the same r2 as in m's gather: (a - b)^2 = (b - a)^2 exactly
+                    let mut add = |m: usize, r2: f64| {
+                        if m < n_real && m != j && r2 < reach * reach {
                             let rm = cands.radius(m);
                             if r2 >= rm * rm {
                                 out.push((m as u32, j as u32));
                             }
                         }
-                    });
+                    };
+                    if j < n_real && cands.radius(j) >= reach {
+                        // a real particle's own candidates cover its support
+                        for &(m, r2) in cands.of(j) {
+                            add(m as usize, r2);
+                        }
+                    } else {
+                        grid.for_each_within(&x[j], reach, |m, _, r2| add(m, r2));
+                    }
                 }
                 out
             })

@@ -147,15 +147,51 @@ impl Plane {
 /// Rebuilds all ghosts for the planes; real particles within `reach` (m) of a plane are
 /// mirrored. Returns the number of ghosts.
 pub fn build_ghosts<const D: usize>(p: &mut Particles<D>, planes: &[Plane], reach: f64) -> usize {
+    let support = vec![reach; p.n_fixed_end];
+    build_ghosts_within(p, planes, &support)
+}
+
+/// Rebuilds all ghosts for the planes, only those that some real particle can interact
+/// with. `support[i]` (real and fixed particles) bounds `2 h_i` over the evaluation, m.
+///
+/// A real particle `m` and the ghost of `s` across a plane are at least `d_m + d_s` apart
+/// (their depths into the fluid), and interact only within `2 max(h_m, h_s)`: the ghost is
+/// needed only if `d_s < support_s`, or if `d_s < support_m - d_m` for a real `m` whose
+/// distance along the plane from `s` is below `support_m`. The second bound is kept per
+/// bin along the plane (bins of the median support), so that a few large particles near
+/// one end of a plane do not mirror the whole plane. Ghosts of ghosts (corners) are built
+/// from the ghosts of the earlier planes in the same way. Returns the number of ghosts.
+pub fn build_ghosts_within<const D: usize>(
+    p: &mut Particles<D>,
+    planes: &[Plane],
+    support: &[f64],
+) -> usize {
     p.clear_ghosts();
+    let sup = |p: &Particles<D>, i: usize| -> f64 {
+        let s = if i < p.n_fixed_end {
+            i
+        } else {
+            p.src[i] as usize
+        };
+        support.get(s).copied().unwrap_or(2.0 * p.h[i])
+    };
+    let mut bins = PlaneBins::<D>::default();
     for pl in planes {
         if !pl.kind.mirrors() {
             continue;
         }
         let n_now = p.len();
-        for i in (0..p.n_real).chain(p.n_fixed_end..n_now) {
+        let sources: Vec<usize> = (0..p.n_real).chain(p.n_fixed_end..n_now).collect();
+        bins.reset(p, pl.axis, &sources, |i| sup(p, i));
+        for m in 0..p.n_real {
+            let (d, s) = (pl.depth(p.x[m][pl.axis]), sup(p, m));
+            if d < s {
+                bins.stamp(&p.x[m], s, s - d);
+            }
+        }
+        for &i in &sources {
             let d = pl.depth(p.x[i][pl.axis]);
-            if d < reach {
+            if d < sup(p, i) || d < bins.reach(&p.x[i]) {
                 let mut x = p.x[i];
                 x[pl.axis] = 2.0 * pl.pos - x[pl.axis];
                 let v = pl.kind.ghost_velocity(p, i, pl.axis);
@@ -164,6 +200,137 @@ pub fn build_ghosts<const D: usize>(p: &mut Particles<D>, planes: &[Plane], reac
         }
     }
     p.len() - p.n_fixed_end
+}
+
+/// Bins over the coordinates along a plane (the axes other than its normal), holding the
+/// largest depth to which some real particle near the bin needs ghosts.
+#[derive(Debug)]
+struct PlaneBins<const D: usize> {
+    normal: usize,
+    lo: [f64; D],
+    inv_w: f64,
+    dims: [usize; D],
+    reach: Vec<f64>,
+}
+
+impl<const D: usize> Default for PlaneBins<D> {
+    fn default() -> Self {
+        PlaneBins {
+            normal: 0,
+            lo: [0.0; D],
+            inv_w: 1.0,
+            dims: [1; D],
+            reach: Vec::new(),
+        }
+    }
+}
+
+impl<const D: usize> PlaneBins<D> {
+    fn reset<P: Fn(usize) -> f64>(
+        &mut self,
+        p: &Particles<D>,
+        normal: usize,
+        sources: &[usize],
+        sup: P,
+    ) {
+        self.normal = normal;
+        let mut lo = [f64::INFINITY; D];
+        let mut hi = [f64::NEG_INFINITY; D];
+        let mut sups: Vec<f64> = Vec::with_capacity(sources.len());
+        for &i in sources {
+            for k in 0..D {
+                lo[k] = lo[k].min(p.x[i][k]);
+                hi[k] = hi[k].max(p.x[i][k]);
+            }
+            sups.push(sup(i));
+        }
+        let mut w = if sups.is_empty() {
+            1.0
+        } else {
+            let k = sups.len() / 2;
+            *sups.select_nth_unstable_by(k, |a, b| a.total_cmp(b)).1
+        };
+        if !(w > 0.0 && w.is_finite()) {
+            w = 1.0;
+        }
+        let max_bins = 4 * sources.len() + 16;
+        loop {
+            let mut total = 1usize;
+            for k in 0..D {
+                self.dims[k] = if k == normal || sources.is_empty() {
+                    1
+                } else {
+                    ((hi[k] - lo[k]) / w).max(0.0) as usize + 1
+                };
+                total = total.saturating_mul(self.dims[k]);
+            }
+            if total <= max_bins {
+                break;
+            }
+            w *= 2.0;
+        }
+        self.lo = lo;
+        self.inv_w = 1.0 / w;
+        let total: usize = self.dims.iter().product();
+        self.reach.clear();
+        self.reach.resize(total, 0.0);
+    }
+
+    /// The bin range `[a, b]` along axis `k` covering coordinates `t - r ..= t + r`.
+    fn span(&self, k: usize, t: f64, r: f64) -> (usize, usize) {
+        let top = self.dims[k] - 1;
+        let a = ((t - r - self.lo[k]) * self.inv_w).max(0.0) as usize;
+        let b = ((t + r - self.lo[k]) * self.inv_w).max(0.0) as usize;
+        (a.min(top), b.min(top))
+    }
+
+    /// Raises the reach of the bins within `r` of `x` along the plane to `value`.
+    fn stamp(&mut self, x: &[f64; D], r: f64, value: f64) {
+        let mut lo = [0usize; D];
+        let mut hi = [0usize; D];
+        for k in 0..D {
+            if k != self.normal {
+                (lo[k], hi[k]) = self.span(k, x[k], r * (1.0 + 1e-12));
+            }
+        }
+        let mut at = lo;
+        loop {
+            let mut c = 0;
+            let mut stride = 1;
+            for k in 0..D {
+                c += at[k] * stride;
+                stride *= self.dims[k];
+            }
+            if self.reach[c] < value {
+                self.reach[c] = value;
+            }
+            let mut k = 0;
+            while k < D {
+                if at[k] < hi[k] {
+                    at[k] += 1;
+                    break;
+                }
+                at[k] = lo[k];
+                k += 1;
+            }
+            if k == D {
+                return;
+            }
+        }
+    }
+
+    /// The reach of the bin of `x`.
+    fn reach(&self, x: &[f64; D]) -> f64 {
+        let mut c = 0;
+        let mut stride = 1;
+        for k in 0..D {
+            if k != self.normal {
+                c += self.span(k, x[k], 0.0).0 * stride;
+            }
+            stride *= self.dims[k];
+        }
+        self.reach[c]
+    }
 }
 
 /// Copies the current smoothing length, density, energy, pressure and sound speed of each
@@ -248,6 +415,98 @@ mod tests {
             upper: false,
             kind,
         })
+    }
+
+    /// Partners of every real particle, as sorted positions: the ghosts that
+    /// [`build_ghosts_within`] leaves out must be ones that no real particle interacts with,
+    /// so the pair lists equal those with every particle within the largest support of a
+    /// plane mirrored (a brute-force superset).
+    fn partners<const D: usize>(p: &Particles<D>) -> Vec<Vec<Vec<u64>>> {
+        crate::engine::neighbors::pair_lists(&p.x, &p.h, p.n_real)
+            .iter()
+            .map(|l| {
+                let mut v: Vec<Vec<u64>> = l
+                    .iter()
+                    .map(|&j| p.x[j].iter().map(|a| a.to_bits()).collect())
+                    .collect();
+                v.sort();
+                v
+            })
+            .collect()
+    }
+
+    fn local_ghosts_keep_every_pair<const D: usize>(seed: u64) {
+        let mut state = seed;
+        let mut rand = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut seeds = Vec::new();
+        for k in 0..300 {
+            let mut x = [0.0; D];
+            for a in x.iter_mut() {
+                *a = rand();
+            }
+            // a few large particles among small ones, some of them near the planes
+            let h = if k % 37 == 0 {
+                0.15
+            } else {
+                0.01 + 0.04 * rand()
+            };
+            seeds.push(Seed::<D> {
+                x,
+                v: [0.0; D],
+                m: 1.0,
+                rho: 1.0,
+                e: 1.0,
+                h,
+                mat: 0,
+                t_burn: f64::INFINITY,
+            });
+        }
+        let planes: Vec<Plane> = (0..D)
+            .flat_map(|axis| {
+                [false, true].map(|upper| Plane {
+                    axis,
+                    pos: if upper { 1.0 } else { 0.0 },
+                    upper,
+                    kind: if axis == 0 {
+                        FaceKind::Wall
+                    } else {
+                        FaceKind::Symmetry
+                    },
+                })
+            })
+            .collect();
+        let mut all = Particles::from_seeds(&seeds, &[]);
+        let h_max = all.h.iter().cloned().fold(0.0, f64::max);
+        let n_all = build_ghosts(&mut all, &planes, 2.0 * h_max);
+        let mut local = Particles::from_seeds(&seeds, &[]);
+        let support: Vec<f64> = local.h.iter().map(|h| 2.0 * h).collect();
+        let n_local = build_ghosts_within(&mut local, &planes, &support);
+        assert!(n_local < n_all, "{n_local} of {n_all}");
+        assert_eq!(partners(&local), partners(&all));
+    }
+
+    #[test]
+    fn local_ghosts_keep_every_pair_2d() {
+        for seed in 1..6 {
+            local_ghosts_keep_every_pair::<2>(seed);
+        }
+    }
+
+    #[test]
+    fn local_ghosts_keep_every_pair_3d() {
+        for seed in 1..4 {
+            local_ghosts_keep_every_pair::<3>(seed);
+        }
+    }
+
+    #[test]
+    fn local_ghosts_keep_every_pair_1d() {
+        local_ghosts_keep_every_pair::<1>(7);
     }
 
     #[test]
