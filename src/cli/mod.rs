@@ -106,7 +106,8 @@ enum Cmd {
         #[arg(long)]
         jobs: Option<usize>,
     },
-    /// Measure throughput on 2D lattices (particle-steps/s, pair interactions/s).
+    /// Measure throughput on 2D lattices and on the built-in cases (particle-steps/s, pair
+    /// interactions/s, time by phase, memory per particle).
     Bench {
         /// Particle counts to measure.
         #[arg(long, value_delimiter = ',', default_values_t = vec![10_000usize, 100_000])]
@@ -114,6 +115,9 @@ enum Cmd {
         /// Steps per measurement.
         #[arg(long, default_value_t = 20)]
         steps: usize,
+        /// Steps to time of every built-in case (0: lattices only).
+        #[arg(long, default_value_t = 10)]
+        case_steps: usize,
     },
 }
 
@@ -150,7 +154,11 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             no_snapshots,
             no_plots,
         } => run::run(&case, &set, out, quiet, !no_snapshots, !no_plots),
-        Cmd::Bench { n, steps } => bench::bench(&n, steps),
+        Cmd::Bench {
+            n,
+            steps,
+            case_steps,
+        } => bench::bench(&n, steps, case_steps),
         Cmd::Paper {
             out,
             set,

@@ -176,6 +176,26 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
+    /// Heap memory held by the simulation's state and work arrays, bytes (particles,
+    /// grid, candidate and pair lists, rates and the leapfrog's half-step arrays).
+    pub fn heap_bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.particles.heap_bytes()
+            + self.grid.heap_bytes()
+            + self.neighbours.heap_bytes()
+            + self.cands.heap_bytes()
+            + self.rates.capacity() * size_of::<Rates<D>>()
+            + (self.scratch.capacity()
+                + self.h_old.capacity()
+                + self.rho_half.capacity()
+                + self.e_half.capacity()
+                + self.r0.capacity()
+                + self.geo.capacity())
+                * 8
+            + self.v_half.capacity() * size_of::<Vector<D>>()
+            + self.hybrid.capacity() * 16
+    }
+
     /// Per material: whether its EOS is a gas (the chamber gas and the products).
     pub fn gas_materials(&self) -> Vec<bool> {
         self.materials.iter().map(|m| m.eos.is_gas()).collect()

@@ -130,6 +130,13 @@ impl<const D: usize> Grid<D> {
         }
     }
 
+    /// Heap memory held, bytes.
+    pub fn heap_bytes(&self) -> usize {
+        self.start.capacity() * 4
+            + self.sorted.capacity() * 4
+            + self.xs.capacity() * std::mem::size_of::<Vector<D>>()
+    }
+
     #[inline(always)]
     fn coord(&self, p: &Vector<D>, k: usize) -> usize {
         // truncation equals floor for c >= 0 (and avoids a libm call); negatives clamp to 0
@@ -342,6 +349,16 @@ impl Candidates {
         &ch.items[ch.off[k] as usize..ch.off[k + 1] as usize]
     }
 
+    /// Heap memory held, bytes.
+    pub fn heap_bytes(&self) -> usize {
+        self.radius.capacity() * 8
+            + self
+                .chunks
+                .iter()
+                .map(|c| c.off.capacity() * 4 + c.items.capacity() * 16)
+                .sum::<usize>()
+    }
+
     /// The gather radius of real particle `i`, m.
     #[inline(always)]
     pub fn radius(&self, i: usize) -> f64 {
@@ -382,6 +399,21 @@ impl NeighbourList {
     /// Number of pairs stored (each pair counted from both real sides).
     pub fn pairs(&self) -> usize {
         self.pairs
+    }
+
+    /// Heap memory held, bytes.
+    pub fn heap_bytes(&self) -> usize {
+        self.chunks
+            .iter()
+            .map(|c| (c.off.capacity() + c.items.capacity()) * 4)
+            .sum::<usize>()
+            + self.own.heap_bytes()
+            + self.r_min.capacity() * 8
+            + self
+                .extra
+                .iter()
+                .map(|e| e.capacity() * 4 + 24)
+                .sum::<usize>()
     }
 
     /// Rebuilds the lists for `x`, `h` (all particles) with `n_real` real particles first,

@@ -96,6 +96,23 @@ impl<const D: usize> Particles<D> {
         self.x.is_empty()
     }
 
+    /// Heap memory held by the arrays (their capacities), bytes.
+    pub fn heap_bytes(&self) -> usize {
+        use std::mem::size_of;
+        let v = size_of::<Vector<D>>();
+        (self.x.capacity() + self.v.capacity()) * v
+            + (self.m.capacity()
+                + self.rho.capacity()
+                + self.e.capacity()
+                + self.h.capacity()
+                + self.p.capacity()
+                + self.c.capacity()
+                + self.t_burn.capacity())
+                * 8
+            + self.mat.capacity() * 2
+            + (self.id.capacity() + self.src.capacity()) * 4
+    }
+
     /// Removes all ghosts.
     pub fn clear_ghosts(&mut self) {
         let n = self.n_fixed_end;

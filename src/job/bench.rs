@@ -71,6 +71,9 @@ pub struct Throughput {
     pub pairs_per_particle: f64,
     /// Seconds per phase over the measured steps.
     pub phases: PhaseTimes,
+    /// Heap memory held by the simulation after the steps, bytes
+    /// ([`Simulation::heap_bytes`]).
+    pub heap_bytes: usize,
 }
 
 /// Measures full SPH steps and the neighbour-grid build on a 2D lattice.
@@ -106,6 +109,7 @@ pub fn measure(n: usize, steps: usize) -> Throughput {
         neighbour_builds_per_s: reps as f64 / el1,
         pairs_per_particle: pairs as f64 / (np * steps) as f64,
         phases,
+        heap_bytes: sim.heap_bytes(),
     }
 }
 
@@ -140,18 +144,26 @@ impl std::fmt::Display for LatticeBench {
         )?;
         writeln!(
             f,
-            "{:>10} {:>18} {:>18} {:>14} {:>18}",
-            "particles", "particle-steps/s", "pairs/s", "pairs/part.", "grid+pairs/s"
+            "{:>10} {:>17} {:>12} {:>12} {:>12} {:>13} {:>13}",
+            "particles",
+            "particle-steps/s",
+            "us/p-step",
+            "pairs/s",
+            "pairs/part.",
+            "grid+pairs/s",
+            "memory B/p"
         )?;
         for t in &self.rows {
             writeln!(
                 f,
-                "{:>10} {:>18.3e} {:>18.3e} {:>14.1} {:>18.2}",
+                "{:>10} {:>17.3e} {:>12.3} {:>12.3e} {:>12.1} {:>13.2} {:>13.0}",
                 t.particles,
                 t.particle_steps_per_s,
+                1e6 / t.particle_steps_per_s,
                 t.pairs_per_s,
                 t.pairs_per_particle,
-                t.neighbour_builds_per_s
+                t.neighbour_builds_per_s,
+                t.heap_bytes as f64 / t.particles as f64
             )?;
         }
         for t in &self.rows {
@@ -164,4 +176,98 @@ impl std::fmt::Display for LatticeBench {
         }
         Ok(())
     }
+}
+
+/// One built-in case timed for a few steps from its initial state.
+#[derive(Debug, Clone)]
+pub struct CaseThroughput {
+    pub case: String,
+    pub dimension: usize,
+    /// Real particles.
+    pub particles: usize,
+    /// Steps timed (fewer than asked when the case stopped).
+    pub steps: usize,
+    pub particle_steps_per_s: f64,
+    pub pairs_per_s: f64,
+    pub pairs_per_particle: f64,
+    pub phases: PhaseTimes,
+    /// Why the timing stopped early, if it did.
+    pub stopped: Option<String>,
+}
+
+/// Times `steps` steps of a built simulation after one untimed step.
+pub fn time_steps<const D: usize>(
+    case: &str,
+    mut sim: Simulation<D>,
+    steps: usize,
+) -> CaseThroughput {
+    sim.evaluate();
+    let mut stopped = sim.advance(f64::INFINITY).err().map(|e| e.to_string());
+    let before = sim.timing;
+    let t0 = Instant::now();
+    let (mut pairs, mut psteps, mut done) = (0u64, 0u64, 0usize);
+    while done < steps && stopped.is_none() {
+        match sim.advance(f64::INFINITY) {
+            Ok(_) => {
+                pairs += sim.pairs;
+                psteps += sim.particles.n_real as u64;
+                done += 1;
+            }
+            Err(e) => stopped = Some(e.to_string()),
+        }
+    }
+    let el = t0.elapsed().as_secs_f64().max(1e-12);
+    CaseThroughput {
+        case: case.to_string(),
+        dimension: D,
+        particles: sim.particles.n_real,
+        steps: done,
+        particle_steps_per_s: psteps as f64 / el,
+        pairs_per_s: pairs as f64 / el,
+        pairs_per_particle: pairs as f64 / psteps.max(1) as f64,
+        phases: sim.timing.minus(&before),
+        stopped,
+    }
+}
+
+/// Times every built-in case for `steps` steps (at its built-in resolution).
+pub fn case_bench(steps: usize) -> anyhow::Result<Vec<CaseThroughput>> {
+    use crate::setup::case::CaseSource;
+    let mut rows = Vec::new();
+    for (name, _) in crate::setup::builtin::BUILTIN {
+        let src = CaseSource::resolve(name)?;
+        let c = src.parse(&[])?;
+        rows.push(match c.dimension {
+            1 => time_steps(name, src.build::<1>(&c)?.sim, steps),
+            2 => time_steps(name, src.build::<2>(&c)?.sim, steps),
+            _ => time_steps(name, src.build::<3>(&c)?.sim, steps),
+        });
+    }
+    Ok(rows)
+}
+
+/// The case table as the command line prints it.
+pub fn case_table(rows: &[CaseThroughput], threads: usize) -> String {
+    let mut s = format!(
+        "built-in cases, first steps from the initial state, {threads} threads\n{:<16} {:>3} {:>9} {:>6} {:>17} {:>12} {:>12}  time by phase\n",
+        "case", "D", "particles", "steps", "particle-steps/s", "pairs/s", "pairs/part."
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "{:<16} {:>3} {:>9} {:>6} {:>17.3e} {:>12.3e} {:>12.1}  {}{}\n",
+            r.case,
+            r.dimension,
+            r.particles,
+            r.steps,
+            r.particle_steps_per_s,
+            r.pairs_per_s,
+            r.pairs_per_particle,
+            r.phases.shares(),
+            r.stopped
+                .as_ref()
+                .map(|e| format!(" (stopped: {e})"))
+                .unwrap_or_default()
+        ));
+    }
+    s
 }

@@ -5,7 +5,7 @@
 //! quasi-1D geometric source terms are all computed here, pair by pair.
 
 use super::{
-    pair_grad, ContinuityForm, DensityMode, EnergyForm, GeoFactors, MomentumForm, SchemeParams,
+    ContinuityForm, DensityMode, EnergyForm, GeoFactors, MomentumForm, PairKernel, SchemeParams,
 };
 use crate::engine::neighbors::NeighbourList;
 use crate::engine::particles::Particles;
@@ -73,28 +73,108 @@ pub fn artificial_viscosity(
 }
 
 /// Per-particle quantity reused by every pair: `p_i / rho_i^2` (paper form) or `p_i`.
-fn pressure_terms<const D: usize>(
+#[inline(always)]
+fn pressure_term<const D: usize>(
+    p: &Particles<D>,
+    prm: &SchemeParams,
+    geo: Option<&GeoFactors>,
+    i: usize,
+) -> f64 {
+    match (prm.momentum, geo) {
+        (MomentumForm::Paper | MomentumForm::Mixed, None) => p.p[i] / (p.rho[i] * p.rho[i]),
+        (MomentumForm::Paper | MomentumForm::Mixed, Some(g)) => {
+            let r = p.rho[i] * g.g[i];
+            p.p[i] / (r * r)
+        }
+        (MomentumForm::Symmetric, _) => p.p[i],
+        // p V^2 = p m^2 / rho^2 (no quasi-1D geometry: rejected by the case checks)
+        (MomentumForm::Volume, _) => {
+            let v = p.m[i] / p.rho[i];
+            p.p[i] * v * v
+        }
+    }
+}
+
+/// Fields of one particle's record in the packed array that the pair loop reads (one
+/// contiguous record per particle instead of eight arrays: a neighbour costs one or two
+/// cache lines): `x (D), v (D)`, then these offsets after `2 D`.
+const H: usize = 0;
+const IH: usize = 1;
+const RHO: usize = 2;
+const M: usize = 3;
+const C: usize = 4;
+const PT: usize = 5;
+const VOL: usize = 6;
+/// Length of a record, f64s.
+const fn stride(d: usize) -> usize {
+    2 * d + 7
+}
+
+/// The pair kernel's `(1/r) dW_ij/dr` from `r`, `1/r` and both inverse smoothing
+/// lengths, without branches on `r/h` (the two pieces of eq. (12) are both evaluated and
+/// one is selected, which is cheaper than a mispredicted branch); equal to
+/// [`super::pair_grad`].
+#[inline(always)]
+fn grad_pair<const D: usize>(
+    r: f64,
+    inv_r: f64,
+    (hi, ihi): (f64, f64),
+    (hj, ihj): (f64, f64),
+    mode: PairKernel,
+) -> f64 {
+    #[inline(always)]
+    fn one<const D: usize>(r: f64, inv_r: f64, h: f64, ih: f64) -> f64 {
+        let s = r * ih;
+        let t = (2.0 - s).max(0.0);
+        let outer = -0.5 * t * t * (inv_r * h);
+        let inner = -2.0 + 1.5 * s;
+        let g = if s < 1.0 { inner } else { outer };
+        let ih2 = ih * ih;
+        let ihd = match D {
+            1 => ih,
+            2 => ih2,
+            _ => ih2 * ih,
+        };
+        crate::physics::kernel::sigma(D) * ihd * ih2 * g
+    }
+    match mode {
+        PairKernel::Mean => 0.5 * (one::<D>(r, inv_r, hi, ihi) + one::<D>(r, inv_r, hj, ihj)),
+        PairKernel::MaxH => {
+            if hi >= hj {
+                one::<D>(r, inv_r, hi, ihi)
+            } else {
+                one::<D>(r, inv_r, hj, ihj)
+            }
+        }
+    }
+}
+
+/// Packs every particle's record into `out` (see [`stride`]): `rho` is the planar density
+/// (times `g` in quasi-1D geometry), `pt` the [`pressure_term`].
+fn pack<const D: usize>(
     p: &Particles<D>,
     prm: &SchemeParams,
     geo: Option<&GeoFactors>,
     out: &mut Vec<f64>,
 ) {
+    let s = stride(D);
     out.clear();
-    match (prm.momentum, geo) {
-        (MomentumForm::Paper | MomentumForm::Mixed, None) => {
-            out.extend(p.p.iter().zip(&p.rho).map(|(&pp, &r)| pp / (r * r)))
-        }
-        (MomentumForm::Paper | MomentumForm::Mixed, Some(g)) => out.extend((0..p.len()).map(|i| {
-            let r = p.rho[i] * g.g[i];
-            p.p[i] / (r * r)
-        })),
-        (MomentumForm::Symmetric, _) => out.extend_from_slice(&p.p),
-        // p V^2 = p m^2 / rho^2 (no quasi-1D geometry: rejected by the case checks)
-        (MomentumForm::Volume, _) => out.extend((0..p.len()).map(|i| {
-            let v = p.m[i] / p.rho[i];
-            p.p[i] * v * v
-        })),
-    }
+    out.resize(p.len() * s, 0.0);
+    out.par_chunks_mut(s)
+        .with_min_len(1024)
+        .enumerate()
+        .for_each(|(i, r)| {
+            r[..D].copy_from_slice(&p.x[i]);
+            r[D..2 * D].copy_from_slice(&p.v[i]);
+            let f = &mut r[2 * D..];
+            f[H] = p.h[i];
+            f[IH] = 1.0 / p.h[i];
+            f[RHO] = p.rho[i] * geo.map_or(1.0, |g| g.g[i]);
+            f[M] = p.m[i];
+            f[C] = p.c[i];
+            f[PT] = pressure_term(p, prm, geo, i);
+            f[VOL] = p.m[i] / f[RHO];
+        });
 }
 
 /// Computes the rates of eq. (17) for every real particle over its neighbour list.
@@ -106,14 +186,14 @@ pub fn compute_rates<const D: usize>(
     scratch: &mut Vec<f64>,
     out: &mut Vec<Rates<D>>,
 ) {
-    pressure_terms(p, prm, geo, scratch);
-    let pt: &[f64] = scratch;
+    pack(p, prm, geo, scratch);
+    let pd: &[f64] = scratch;
     out.resize(p.n_real, Rates::default());
     out.par_iter_mut()
         .with_min_len(128)
         .enumerate()
         .for_each(|(i, r)| {
-            *r = rates_of(i, p, nl, prm, geo, pt);
+            *r = rates_of(i, p, nl, prm, geo, pd);
         });
 }
 
@@ -124,16 +204,18 @@ fn rates_of<const D: usize>(
     nl: &NeighbourList,
     prm: &SchemeParams,
     geo: Option<&GeoFactors>,
-    pt: &[f64],
+    pd: &[f64],
 ) -> Rates<D> {
-    let xi = p.x[i];
-    let vi = p.v[i];
-    let hi = p.h[i];
-    let ihi = 1.0 / hi;
-    let gi = geo.map_or(1.0, |g| g.g[i]);
-    let rhoi = p.rho[i] * gi; // planar density (= rho unless quasi-1D geometry)
-    let ci = p.c[i];
-    let pti = pt[i];
+    let s = stride(D);
+    let ri = &pd[i * s..(i + 1) * s];
+    let xi: [f64; D] = std::array::from_fn(|k| ri[k]);
+    let vi: [f64; D] = std::array::from_fn(|k| ri[D + k]);
+    let fi = &ri[2 * D..];
+    let hi = fi[H];
+    let ihi = fi[IH];
+    let rhoi = fi[RHO]; // planar density (= rho unless quasi-1D geometry)
+    let ci = fi[C];
+    let pti = fi[PT];
     let mut acc = Rates::<D>::default();
     let mut sum_vol = 0.0; // sum_j (m_j/rho_j) v_ij . grad W
     let mut sum_mass = 0.0; // sum_j m_j v_ij . grad W
@@ -146,37 +228,38 @@ fn rates_of<const D: usize>(
     let mut vrel2 = 0.0;
     for &j in nl.of(i) {
         let j = j as usize;
-        let xj = &p.x[j];
+        let rj = &pd[j * s..(j + 1) * s];
         let mut dx = [0.0; D];
         let mut r2 = 0.0;
         for k in 0..D {
-            dx[k] = xi[k] - xj[k];
+            dx[k] = xi[k] - rj[k];
             r2 += dx[k] * dx[k];
         }
-        let hj = p.h[j];
+        let fj = &rj[2 * D..];
+        let hj = fj[H];
         let h_ij = 0.5 * (hi + hj);
         let r = r2.sqrt();
         // symmetrised kernel gradient: grad_i W_ij = dx * g (see crate::engine::neighbors)
-        let g = pair_grad::<D>(r, ihi, hi, hj, prm.pair_kernel);
-        let vj = &p.v[j];
+        let g = grad_pair::<D>(r, 1.0 / r, (hi, ihi), (hj, fj[IH]), prm.pair_kernel);
         let mut vij = [0.0; D];
         for k in 0..D {
-            vij[k] = vi[k] - vj[k];
+            vij[k] = vi[k] - rj[D + k];
         }
         let vr = dot(&vij, &dx);
-        let rhoj = p.rho[j] * geo.map_or(1.0, |g| g.g[j]);
-        let mj = p.m[j];
+        let rhoj = fj[RHO];
+        let mj = fj[M];
+        let ptj = fj[PT];
         let (pi_ij, mu) =
-            artificial_viscosity(vr, r2, h_ij, 0.5 * (ci + p.c[j]), 0.5 * (rhoi + rhoj), prm);
+            artificial_viscosity(vr, r2, h_ij, 0.5 * (ci + fj[C]), 0.5 * (rhoi + rhoj), prm);
         let (press, own) = match prm.momentum {
-            MomentumForm::Paper => (pti + pt[j], pti),
+            MomentumForm::Paper => (pti + ptj, pti),
             MomentumForm::Symmetric => {
                 let inv = 1.0 / (rhoi * rhoj);
-                ((pti + pt[j]) * inv, pti * inv)
+                ((pti + ptj) * inv, pti * inv)
             }
             MomentumForm::Volume => {
                 let inv = 1.0 / (p.m[i] * mj);
-                ((pti + pt[j]) * inv, pti * inv)
+                ((pti + ptj) * inv, pti * inv)
             }
             MomentumForm::Mixed if gas_number => {
                 // each particle's weight w(.) of its own density rate (DensityMode::GasNumber)
@@ -195,15 +278,15 @@ fn rates_of<const D: usize>(
                 } else {
                     rhoj / rhoi
                 };
-                (pti * wi + pt[j] * wj, pti * wi)
+                (pti * wi + ptj * wj, pti * wi)
             }
             MomentumForm::Mixed => {
                 if p.mat[j] == mati {
-                    (pti + pt[j], pti)
+                    (pti + ptj, pti)
                 } else {
                     // (p_i + p_j)/(rho_i rho_j) from pt = p/rho^2
                     let (a, b) = (rhoi / rhoj, rhoj / rhoi);
-                    (pti * a + pt[j] * b, pti * a)
+                    (pti * a + ptj * b, pti * a)
                 }
             }
         };
@@ -227,9 +310,9 @@ fn rates_of<const D: usize>(
         sum_mixed += if p.mat[j] == mati {
             mj * vgw
         } else {
-            rhoi * mj / rhoj * vgw
+            rhoi * fj[VOL] * vgw
         };
-        sum_vol += mj / rhoj * vgw;
+        sum_vol += fj[VOL] * vgw;
         if mu > acc.mu_max {
             acc.mu_max = mu;
         }
