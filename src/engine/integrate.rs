@@ -339,6 +339,7 @@ impl<const D: usize> Simulation<D> {
                     &mut self.cands,
                     &self.grid,
                     &self.particles.x,
+                    &self.particles.h,
                     &self.h_old,
                     &self.smoothing,
                 );
@@ -355,6 +356,17 @@ impl<const D: usize> Simulation<D> {
                 self.timing.smoothing_s += lap.lap();
             }
             SmoothingMode::Density => {
+                // one candidate gather for the pair lists of every sweep below
+                smoothing::gather_candidates(
+                    &mut self.cands,
+                    &self.grid,
+                    &self.particles.x,
+                    &self.particles.h,
+                    &self.h_old,
+                    &self.smoothing,
+                );
+                self.cands_valid = true;
+                self.timing.neighbours_s += lap.lap();
                 // with a kernel-sum density: two fixed-point sweeps rho(h) -> h(rho)
                 for _ in 0..if plan.is_sum() { 2 } else { 1 } {
                     if let DensityPlan::Sum(mode) = plan {

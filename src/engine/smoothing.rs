@@ -148,17 +148,20 @@ pub fn h_upper(prm: &SmoothingParams, h_old: f64) -> f64 {
     prm.clamp(f64::INFINITY, h_old).0
 }
 
-/// Gathers the candidates that [`correct`] counts within: every particle within
-/// `2 h_upper(h_old_i)` of each real particle `i`.
+/// Gathers the candidates that [`correct`] counts within and that the pair lists of the
+/// step are filtered from: every particle within `2 max(h_i, h_upper(h_old_i))` of each
+/// real particle `i` (`h` the current, predicted smoothing lengths), which covers every
+/// `h_i` the step can use.
 pub fn gather_candidates<const D: usize>(
     cands: &mut Candidates,
     grid: &Grid<D>,
     x: &[Vector<D>],
+    h: &[f64],
     h_old: &[f64],
     prm: &SmoothingParams,
 ) {
     cands.gather(grid, x, h_old.len(), |i| {
-        2.0 * h_upper(prm, h_old[i]) * (1.0 + 1e-12)
+        2.0 * h[i].max(h_upper(prm, h_old[i])) * (1.0 + 1e-12)
     });
 }
 
@@ -254,7 +257,7 @@ mod tests {
             ..Default::default()
         };
         let mut grid_cands = Candidates::default();
-        gather_candidates(&mut grid_cands, &grid, &base.x, &h_old, &prm);
+        gather_candidates(&mut grid_cands, &grid, &base.x, &base.h, &h_old, &prm);
         let grid = &grid_cands;
         let mut p = base.clone();
         correct(&mut p, grid, &h_old, &prm, 1);
