@@ -333,18 +333,21 @@ impl<const D: usize> Simulation<D> {
         // the scheme decides how the density is updated; the loop follows its plan
         let plan = self.scheme.density_plan(self.step);
         self.density_plan = plan;
+        if self.smoothing.mode != SmoothingMode::Fixed {
+            // one candidate gather for the h correction and every pair list of the step
+            smoothing::gather_candidates(
+                &mut self.cands,
+                &self.grid,
+                &self.particles.x,
+                &self.particles.h,
+                &self.h_old,
+                &self.smoothing,
+            );
+            self.cands_valid = true;
+            self.timing.neighbours_s += lap.lap();
+        }
         match self.smoothing.mode {
             SmoothingMode::Adaptive => {
-                smoothing::gather_candidates(
-                    &mut self.cands,
-                    &self.grid,
-                    &self.particles.x,
-                    &self.particles.h,
-                    &self.h_old,
-                    &self.smoothing,
-                );
-                self.timing.neighbours_s += lap.lap();
-                self.cands_valid = true;
                 let hits = smoothing::correct(
                     &mut self.particles,
                     &self.cands,
@@ -356,17 +359,6 @@ impl<const D: usize> Simulation<D> {
                 self.timing.smoothing_s += lap.lap();
             }
             SmoothingMode::Density => {
-                // one candidate gather for the pair lists of every sweep below
-                smoothing::gather_candidates(
-                    &mut self.cands,
-                    &self.grid,
-                    &self.particles.x,
-                    &self.particles.h,
-                    &self.h_old,
-                    &self.smoothing,
-                );
-                self.cands_valid = true;
-                self.timing.neighbours_s += lap.lap();
                 // with a kernel-sum density: two fixed-point sweeps rho(h) -> h(rho)
                 for _ in 0..if plan.is_sum() { 2 } else { 1 } {
                     if let DensityPlan::Sum(mode) = plan {

@@ -34,16 +34,19 @@ fn inv_h_pow<const D: usize>(h: f64) -> f64 {
 /// Kernel value `W(r, h)` in m^-D, eq. (13).
 #[inline(always)]
 pub fn w<const D: usize>(r: f64, h: f64) -> f64 {
-    let s = r / h;
-    let f = if s < 1.0 {
-        2.0 / 3.0 - s * s + 0.5 * s * s * s
-    } else if s < 2.0 {
-        let t = 2.0 - s;
-        t * t * t / 6.0
-    } else {
-        0.0
+    let ih = 1.0 / h;
+    let s = r * ih;
+    // both pieces evaluated and one selected: no branch to mispredict in the pair sums
+    let inner = 2.0 / 3.0 - s * s + 0.5 * s * s * s;
+    let t = (2.0 - s).max(0.0);
+    let outer = t * t * t * (1.0 / 6.0);
+    let f = if s < 1.0 { inner } else { outer };
+    let ihd = match D {
+        1 => ih,
+        2 => ih * ih,
+        _ => ih * ih * ih,
     };
-    sigma(D) * inv_h_pow::<D>(h) * f
+    sigma(D) * ihd * f
 }
 
 /// Radial derivative `dW/dr` in m^-(D+1), from differentiating eq. (13).
