@@ -158,7 +158,7 @@ pub fn build_ghosts<const D: usize>(p: &mut Particles<D>, planes: &[Plane], reac
 /// (their depths into the fluid), and interact only within `2 max(h_m, h_s)`: the ghost is
 /// needed only if `d_s < support_s`, or if `d_s < support_m - d_m` for a real `m` whose
 /// distance along the plane from `s` is below `support_m`. The second bound is kept per
-/// bin along the plane (bins of the median support), so that a few large particles near
+/// bin along the plane (bins of the mean support), so that a few large particles near
 /// one end of a plane do not mirror the whole plane. Ghosts of ghosts (corners) are built
 /// from the ghosts of the earlier planes in the same way. Returns the number of ghosts.
 pub fn build_ghosts_within<const D: usize>(
@@ -181,15 +181,15 @@ pub fn build_ghosts_within<const D: usize>(
             continue;
         }
         let n_now = p.len();
-        let sources: Vec<usize> = (0..p.n_real).chain(p.n_fixed_end..n_now).collect();
-        bins.reset(p, pl.axis, &sources, |i| sup(p, i));
+        let sources = || (0..p.n_real).chain(p.n_fixed_end..n_now);
+        bins.reset(p, pl.axis, sources(), |i| sup(p, i));
         for m in 0..p.n_real {
             let (d, s) = (pl.depth(p.x[m][pl.axis]), sup(p, m));
             if d < s {
                 bins.stamp(&p.x[m], s, s - d);
             }
         }
-        for &i in &sources {
+        for i in sources() {
             let d = pl.depth(p.x[i][pl.axis]);
             if d < sup(p, i) || d < bins.reach(&p.x[i]) {
                 let mut x = p.x[i];
@@ -226,38 +226,37 @@ impl<const D: usize> Default for PlaneBins<D> {
 }
 
 impl<const D: usize> PlaneBins<D> {
+    /// Bins of about the mean support over the sources' extent along the plane.
     fn reset<P: Fn(usize) -> f64>(
         &mut self,
         p: &Particles<D>,
         normal: usize,
-        sources: &[usize],
+        sources: impl Iterator<Item = usize>,
         sup: P,
     ) {
         self.normal = normal;
         let mut lo = [f64::INFINITY; D];
         let mut hi = [f64::NEG_INFINITY; D];
-        let mut sups: Vec<f64> = Vec::with_capacity(sources.len());
-        for &i in sources {
-            for k in 0..D {
-                lo[k] = lo[k].min(p.x[i][k]);
-                hi[k] = hi[k].max(p.x[i][k]);
+        let (mut count, mut sum) = (0usize, 0.0);
+        for i in sources {
+            if D > 1 {
+                for k in 0..D {
+                    lo[k] = lo[k].min(p.x[i][k]);
+                    hi[k] = hi[k].max(p.x[i][k]);
+                }
             }
-            sups.push(sup(i));
+            sum += sup(i);
+            count += 1;
         }
-        let mut w = if sups.is_empty() {
-            1.0
-        } else {
-            let k = sups.len() / 2;
-            *sups.select_nth_unstable_by(k, |a, b| a.total_cmp(b)).1
-        };
+        let mut w = sum / count.max(1) as f64;
         if !(w > 0.0 && w.is_finite()) {
             w = 1.0;
         }
-        let max_bins = 4 * sources.len() + 16;
+        let max_bins = 4 * count + 16;
         loop {
             let mut total = 1usize;
             for k in 0..D {
-                self.dims[k] = if k == normal || sources.is_empty() {
+                self.dims[k] = if k == normal || count == 0 {
                     1
                 } else {
                     ((hi[k] - lo[k]) / w).max(0.0) as usize + 1
