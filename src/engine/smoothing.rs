@@ -134,14 +134,6 @@ pub fn from_density<const D: usize>(
     hits
 }
 
-/// Number of particles within the support `2h` of a particle at `x` (self included).
-#[inline]
-pub fn count_within<const D: usize>(grid: &Grid<D>, x: &[f64; D], h: f64) -> usize {
-    let mut n = 0;
-    grid.for_each_within(x, 2.0 * h, |_, _, _| n += 1);
-    n
-}
-
 /// The largest `h` that [`correct`] can give a particle whose `h` was `h_old` at the start
 /// of the step, m: the radius of the candidates it needs is twice this.
 pub fn h_upper(prm: &SmoothingParams, h_old: f64) -> f64 {

@@ -341,3 +341,27 @@ fn rates_of<const D: usize>(
     }
     acc
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The branch-free gradient of the pair loop equals the reference [`super::super::pair_grad`]
+    /// (eq. (12) with the branches) over both pieces of the kernel and beyond its support.
+    #[test]
+    fn branch_free_gradient_equals_the_kernel_gradient() {
+        for mode in [PairKernel::Mean, PairKernel::MaxH] {
+            for (hi, hj) in [(0.01, 0.01), (0.01, 0.017), (0.03, 0.012)] {
+                for k in 1..200 {
+                    let r = k as f64 * 3e-4;
+                    let a = grad_pair::<2>(r, 1.0 / r, (hi, 1.0 / hi), (hj, 1.0 / hj), mode);
+                    let b = super::super::pair_grad::<2>(r, 1.0 / hi, hi, hj, mode);
+                    assert!(
+                        (a - b).abs() <= 1e-12 * b.abs().max(1e-300),
+                        "{mode:?} r = {r}: {a} vs {b}"
+                    );
+                }
+            }
+        }
+    }
+}
