@@ -302,6 +302,40 @@ struct Chunk<T> {
     items: Vec<T>,
 }
 
+/// Refills `chunks` in parallel for particles `0..n`: `push(i, items)` appends the
+/// entries of particle `i`.
+fn fill_chunks<T: Send + Clone>(
+    chunks: &mut Vec<Chunk<T>>,
+    n: usize,
+    push: impl Fn(usize, &mut Vec<T>) + Sync,
+) {
+    use rayon::prelude::*;
+    chunks.resize(
+        n.div_ceil(CHUNK),
+        Chunk {
+            off: Vec::new(),
+            items: Vec::new(),
+        },
+    );
+    chunks.par_iter_mut().enumerate().for_each(|(c, ch)| {
+        ch.off.clear();
+        ch.items.clear();
+        ch.off.push(0);
+        for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+            push(i, &mut ch.items);
+            ch.off.push(ch.items.len() as u32);
+        }
+    });
+}
+
+/// The entries of particle `i` in `chunks`.
+#[inline(always)]
+fn entries<T>(chunks: &[Chunk<T>], i: usize) -> &[T] {
+    let ch = &chunks[i / CHUNK];
+    let k = i % CHUNK;
+    &ch.items[ch.off[k] as usize..ch.off[k + 1] as usize]
+}
+
 /// Candidate partners of every real particle within a radius of its own choosing, with
 /// their squared distances, gathered once per step from the grid: the smoothing-length
 /// correction counts within them and the pair list is filtered from them.
@@ -322,31 +356,18 @@ impl Candidates {
         n_real: usize,
         radius: impl Fn(usize) -> f64 + Sync,
     ) {
-        use rayon::prelude::*;
         self.radius.clear();
         self.radius.extend((0..n_real).map(&radius));
-        let nch = n_real.div_ceil(CHUNK);
-        self.chunks.resize(nch, Chunk::default());
         let radii = &self.radius;
-        self.chunks.par_iter_mut().enumerate().for_each(|(c, ch)| {
-            ch.off.clear();
-            ch.items.clear();
-            ch.off.push(0);
-            for i in c * CHUNK..((c + 1) * CHUNK).min(n_real) {
-                grid.for_each_within(&x[i], radii[i], |j, _, r2| {
-                    ch.items.push((j as u32, r2));
-                });
-                ch.off.push(ch.items.len() as u32);
-            }
+        fill_chunks(&mut self.chunks, n_real, |i, items| {
+            grid.for_each_within(&x[i], radii[i], |j, _, r2| items.push((j as u32, r2)));
         });
     }
 
     /// The candidates `(j, r^2)` of real particle `i` (self included).
     #[inline(always)]
     pub fn of(&self, i: usize) -> &[(u32, f64)] {
-        let ch = &self.chunks[i / CHUNK];
-        let k = i % CHUNK;
-        &ch.items[ch.off[k] as usize..ch.off[k + 1] as usize]
+        entries(&self.chunks, i)
     }
 
     /// Heap memory held, bytes.
@@ -391,9 +412,7 @@ impl NeighbourList {
     /// Neighbours of real particle `i`.
     #[inline(always)]
     pub fn of(&self, i: usize) -> &[u32] {
-        let ch = &self.chunks[i / CHUNK];
-        let k = i % CHUNK;
-        &ch.items[ch.off[k] as usize..ch.off[k + 1] as usize]
+        entries(&self.chunks, i)
     }
 
     /// Number of pairs stored (each pair counted from both real sides).
@@ -487,24 +506,16 @@ impl NeighbourList {
         for (m, j) in found.into_iter().flatten() {
             self.extra[m as usize].push(j);
         }
-        let nch = n_real.div_ceil(CHUNK);
-        self.chunks.resize(nch, Chunk::default());
         let extra = &self.extra;
-        self.chunks.par_iter_mut().enumerate().for_each(|(c, ch)| {
-            ch.off.clear();
-            ch.items.clear();
-            ch.off.push(0);
-            for i in c * CHUNK..((c + 1) * CHUNK).min(n_real) {
-                let hi = h[i];
-                for &(j, r2) in cands.of(i) {
-                    let hm = hi.max(h[j as usize]);
-                    if j as usize != i && r2 < 4.0 * hm * hm {
-                        ch.items.push(j);
-                    }
+        fill_chunks(&mut self.chunks, n_real, |i, items| {
+            let hi = h[i];
+            for &(j, r2) in cands.of(i) {
+                let hm = hi.max(h[j as usize]);
+                if j as usize != i && r2 < 4.0 * hm * hm {
+                    items.push(j);
                 }
-                ch.items.extend_from_slice(&extra[i]);
-                ch.off.push(ch.items.len() as u32);
             }
+            items.extend_from_slice(&extra[i]);
         });
         self.pairs = self.chunks.iter().map(|c| c.items.len()).sum();
     }
