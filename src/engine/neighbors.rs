@@ -168,22 +168,9 @@ impl<const D: usize> Grid<D> {
         mut f: F,
     ) {
         let r2max = radius * radius;
-        // the cells that the ball of `radius` around q overlaps: every point within
-        // `radius` of q lies in cells floor(c - R) ..= floor(c + R) along each axis (cell
-        // units, truncation = floor for values >= 0); a small margin covers rounding
-        let rc = radius * self.inv_cell * (1.0 + 1e-12);
-        let mut lo = [0usize; D];
-        let mut hi = [0usize; D];
-        for k in 0..D {
-            // every particle's cell coordinate lies in [0, dims)
-            let c = (q[k] - self.origin[k]) * self.inv_cell;
-            let (a, b) = (c - rc, c + rc);
-            if b < 0.0 || a >= self.dims[k] as f64 {
-                return;
-            }
-            lo[k] = a.max(0.0) as usize;
-            hi[k] = (b as usize).min(self.dims[k] - 1);
-        }
+        let Some((lo, hi)) = self.block(q, radius) else {
+            return;
+        };
         // Odometer over the cell block; the innermost axis 0 is contiguous in memory.
         let mut idx = lo;
         loop {
@@ -248,6 +235,28 @@ impl<const D: usize> Grid<D> {
         self.cell_of(p)
     }
 
+    /// The cell index ranges `lo ..= hi` per axis that the ball of `radius` around `q`
+    /// overlaps, or `None` when it overlaps no cell: every point within `radius` of `q`
+    /// lies in cells `floor(c - R) ..= floor(c + R)` along each axis (cell units,
+    /// truncation = floor for values >= 0; every particle's cell coordinate lies in
+    /// `[0, dims)`); a small margin covers rounding.
+    #[inline(always)]
+    fn block(&self, q: &Vector<D>, radius: f64) -> Option<([usize; D], [usize; D])> {
+        let rc = radius * self.inv_cell * (1.0 + 1e-12);
+        let mut lo = [0usize; D];
+        let mut hi = [0usize; D];
+        for k in 0..D {
+            let c = (q[k] - self.origin[k]) * self.inv_cell;
+            let (a, b) = (c - rc, c + rc);
+            if b < 0.0 || a >= self.dims[k] as f64 {
+                return None;
+            }
+            lo[k] = a.max(0.0) as usize;
+            hi[k] = (b as usize).min(self.dims[k] - 1);
+        }
+        Some((lo, hi))
+    }
+
     /// Number of cells.
     pub fn cells(&self) -> usize {
         self.start.len() - 1
@@ -256,18 +265,9 @@ impl<const D: usize> Grid<D> {
     /// The smallest of `per_cell` over the cells that the ball of `radius` around `q`
     /// overlaps (infinite where it overlaps none).
     pub fn min_over_ball(&self, q: &Vector<D>, radius: f64, per_cell: &[f64]) -> f64 {
-        let rc = radius * self.inv_cell * (1.0 + 1e-12);
-        let mut lo = [0usize; D];
-        let mut hi = [0usize; D];
-        for k in 0..D {
-            let c = (q[k] - self.origin[k]) * self.inv_cell;
-            let (a, b) = (c - rc, c + rc);
-            if b < 0.0 || a >= self.dims[k] as f64 {
-                return f64::INFINITY;
-            }
-            lo[k] = a.max(0.0) as usize;
-            hi[k] = (b as usize).min(self.dims[k] - 1);
-        }
+        let Some((lo, hi)) = self.block(q, radius) else {
+            return f64::INFINITY;
+        };
         let mut best = f64::INFINITY;
         let mut idx = lo;
         loop {
