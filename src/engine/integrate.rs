@@ -21,6 +21,7 @@ use crate::engine::neighbors::{self, Candidates, Grid, NeighbourList};
 use crate::engine::particles::Particles;
 use crate::engine::refine::{self, RefineParams};
 use crate::engine::smoothing::{self, SmoothingMode, SmoothingParams};
+use crate::engine::timebins::TimeBins;
 use crate::engine::timing::{Lap, PhaseTimes};
 use crate::physics::detonation;
 use crate::physics::eos::EquationOfState;
@@ -54,6 +55,13 @@ pub struct Counters {
     pub rho_resummed: u64,
     /// Particles split into `2^D` daughters ([`crate::engine::refine`]).
     pub splits: u64,
+    /// Individual time steps: particles woken by the limiter (their step cut short).
+    #[serde(default)]
+    pub woken: u64,
+    /// Individual time steps: particle updates whose stable step was below one tick of
+    /// the cycle (they took the tick).
+    #[serde(default)]
+    pub dt_under_resolved: u64,
 }
 
 /// A simulation that went unphysical: where and when.
@@ -104,6 +112,12 @@ pub struct Simulation<const D: usize> {
     cands_valid: bool,
     /// Pair interactions in the last evaluation.
     pub pairs: u64,
+    /// Real particles evaluated (and kicked) in the last step: all of them with one global
+    /// step, the active ones with individual steps.
+    pub updates: u64,
+    /// Individual time steps ([`crate::engine::timebins`]; `stepping.levels > 0`).
+    pub bins: TimeBins,
+    woken: Vec<(usize, f64)>,
     /// Wall-clock seconds spent in each phase of the step so far.
     pub timing: PhaseTimes,
     scratch: Vec<f64>,
@@ -159,6 +173,9 @@ impl<const D: usize> Simulation<D> {
             cands: Candidates::default(),
             cands_valid: false,
             pairs: 0,
+            updates: 0,
+            bins: TimeBins::default(),
+            woken: Vec::new(),
             timing: PhaseTimes::default(),
             scratch: Vec::new(),
             h_old: Vec::new(),
@@ -302,6 +319,14 @@ impl<const D: usize> Simulation<D> {
 
     /// Builds ghosts and the grid, corrects `h`, and evaluates the rates at the current state.
     pub fn evaluate(&mut self) {
+        self.evaluate_with(None);
+    }
+
+    /// [`Simulation::evaluate`] for the real particles marked in `active` only (all without
+    /// it): the others keep their `h` and the rates of their last evaluation, and serve as
+    /// neighbours with their predicted state (individual time steps).
+    fn evaluate_with(&mut self, active: Option<&[bool]>) {
+        let is_active = |i: usize| active.is_none_or(|a| a[i]);
         // which materials are gases (the volume floor on h, the gas number density)
         self.scheme.gas_mask = self.gas_mask();
         if self.h_old.len() != self.particles.n_real {
@@ -314,7 +339,7 @@ impl<const D: usize> Simulation<D> {
         support.clear();
         let p = &self.particles;
         support.extend((0..p.n_fixed_end).map(|i| {
-            if adaptive && i < p.n_real {
+            if adaptive && i < p.n_real && is_active(i) {
                 2.0 * p.h[i].max(smoothing::h_upper(&self.smoothing, self.h_old[i]))
             } else {
                 2.0 * p.h[i]
@@ -333,7 +358,7 @@ impl<const D: usize> Simulation<D> {
         // the scheme decides how the density is updated; the loop follows its plan
         let plan = self.scheme.density_plan(self.step);
         self.density_plan = plan;
-        if self.smoothing.mode != SmoothingMode::Fixed {
+        if self.smoothing.mode != SmoothingMode::Fixed || active.is_some() {
             // one candidate gather for the h correction and every pair list of the step
             smoothing::gather_candidates(
                 &mut self.cands,
@@ -342,6 +367,7 @@ impl<const D: usize> Simulation<D> {
                 &self.particles.h,
                 &self.h_old,
                 &self.smoothing,
+                active,
             );
             self.cands_valid = true;
             self.timing.neighbours_s += lap.lap();
@@ -413,12 +439,14 @@ impl<const D: usize> Simulation<D> {
             &mut self.rates,
         );
         self.timing.rates_s += lap.lap();
+        let nl = &self.neighbours;
         self.wall.apply(
             &self.planes,
             &self.particles,
             &self.materials,
             self.stepping.courant,
             &mut self.rates,
+            |i| nl.listed(i),
         );
         // unreacted explosive held at rest (UnburntModel::Hold)
         detonation::hold_unburnt(
@@ -426,8 +454,12 @@ impl<const D: usize> Simulation<D> {
             &self.particles,
             self.t,
             &mut self.rates,
+            |i| nl.listed(i),
         );
-        self.pairs = self.rates.iter().map(|r| r.pairs as u64).sum();
+        let listed = (0..self.particles.n_real).filter(|&i| nl.listed(i));
+        (self.pairs, self.updates) = listed.fold((0, 0), |(pairs, n), i| {
+            (pairs + self.rates[i].pairs as u64, n + 1)
+        });
         self.timing.walls_s += lap.lap();
         self.evaluated = true;
     }
@@ -453,13 +485,244 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Advances by one step of at most `dt_limit` seconds; returns the step taken.
+    ///
+    /// With individual time steps (`stepping.levels > 0`, [`crate::engine::timebins`]) a
+    /// step is one substep of a cycle: the particles whose steps end at its end are
+    /// evaluated and kicked, the others drift. `dt_limit` then bounds the cycle that
+    /// starts at this call (if the last one has ended), which ends with every particle
+    /// synchronised.
     pub fn advance(&mut self, dt_limit: f64) -> Result<f64, Unphysical> {
-        let dt = self.step_once(dt_limit)?;
-        if self.refine.split && self.geometry == scheme::Geometry::Planar {
+        let dt = if self.stepping.levels > 0 {
+            self.step_block(dt_limit)?
+        } else {
+            self.step_once(dt_limit)?
+        };
+        if self.refine.split && self.geometry == scheme::Geometry::Planar && self.synchronised() {
             let mut lap = Lap::start();
             self.refine_particles();
             self.timing.refine_s += lap.lap();
         }
+        Ok(dt)
+    }
+
+    /// Whether every particle is at the same time with its rates evaluated there (always
+    /// with one global step; at the end of each cycle with individual steps).
+    pub fn synchronised(&self) -> bool {
+        self.stepping.levels == 0 || self.bins.synchronised()
+    }
+
+    /// A step that collapsed by many orders of magnitude means a particle is running away:
+    /// the diagnostic, if `dt` (set by particle `who`, criterion `why`) did.
+    fn collapsed(&mut self, dt: f64, who: usize, why: &str) -> Result<(), Unphysical> {
+        if self.dt_first == 0.0 {
+            self.dt_first = dt;
+        }
+        if dt > self.stepping.dt_collapse * self.dt_first {
+            return Ok(());
+        }
+        let p = &self.particles;
+        Err(self.unphysical(
+            who,
+            format!(
+                "time step collapsed to {dt:e} s ({:.1e} of the first step), set by {why} \
+                 (rho = {:e}, e = {:e}, p = {:e}, v = {:?}, h = {:e})",
+                dt / self.dt_first,
+                p.rho[who],
+                p.e[who],
+                p.p[who],
+                p.v[who],
+                p.h[who]
+            ),
+        ))
+    }
+
+    /// The stable step of real particle `i` (individual time steps): its own criteria of
+    /// [`step_control::particle_dt`], the wall's limit on it and `dt_max`.
+    fn particle_step(&self, i: usize) -> (f64, &'static str) {
+        let (mut dt, mut why) = step_control::particle_dt(
+            &self.particles,
+            &self.rates,
+            &self.materials,
+            &self.scheme,
+            &self.stepping,
+            self.t,
+            i,
+        );
+        let wall = self.wall.step_limit_of(i);
+        if wall < dt {
+            (dt, why) = (wall, "wall repulsion");
+        }
+        if self.stepping.dt_max > 0.0 && self.stepping.dt_max < dt {
+            (dt, why) = (self.stepping.dt_max, "dt_max");
+        }
+        (dt, why)
+    }
+
+    /// Opens the step of real particle `i` of individual time steps: the first half kick
+    /// over its step, and `h` at its start.
+    fn open_step(&mut self, i: usize) {
+        let half = 0.5 * self.bins.step_of(i);
+        let p = &self.particles;
+        let r = &self.rates[i];
+        self.h_old[i] = p.h[i];
+        for k in 0..D {
+            self.v_half[i][k] = p.v[i][k] + half * r.dv[k];
+        }
+        self.rho_half[i] = p.rho[i] + half * r.drho;
+        self.e_half[i] = p.e[i] + half * r.de;
+    }
+
+    /// One substep of individual time steps (see [`Simulation::advance`] and
+    /// [`crate::engine::timebins`]): kick-drift-kick per particle on its own step, the
+    /// inactive particles' velocity, density and energy predicted by their last rates,
+    /// `(.)(t) = (.)(t_0) + (t - t_0) rate(t_0)`, and their `h` by eq. (21).
+    fn step_block(&mut self, dt_limit: f64) -> Result<f64, Unphysical> {
+        if !self.evaluated {
+            self.evaluate();
+        }
+        let mut lap = Lap::start();
+        let n = self.particles.n_real;
+        if self.bins.synchronised() {
+            // every particle at the same time: a new cycle
+            self.bins.levels = self.stepping.levels;
+            let steps: Vec<(f64, &'static str)> = (0..n).map(|i| self.particle_step(i)).collect();
+            let (who, &(dt_min, why)) =
+                steps
+                    .iter()
+                    .enumerate()
+                    .fold((0, &(f64::INFINITY, "none")), |b, s| {
+                        if s.1 .0 < b.1 .0 {
+                            s
+                        } else {
+                            b
+                        }
+                    });
+            self.collapsed(dt_min, who, why)?;
+            self.dt_limiter = (who, why);
+            let dt: Vec<f64> = steps.iter().map(|s| s.0).collect();
+            let (nl, p) = (&self.neighbours, &self.particles);
+            self.bins
+                .start_cycle(self.t, &dt, dt_limit, |i| real_neighbours(nl, p, i));
+            self.v_half.resize(n, [0.0; D]);
+            self.rho_half.resize(n, 0.0);
+            self.e_half.resize(n, 0.0);
+            self.h_old.resize(n, 0.0);
+            for i in 0..n {
+                self.open_step(i);
+            }
+        }
+        let (moved, t_new) = self.bins.next_tick();
+        let now = self.bins.now();
+        let dt = moved as f64 * self.bins.tick();
+        // every particle drifts; its velocity, density and energy are predicted at the new
+        // time (for an active one these are the predictor of the closing kick)
+        let p = &mut self.particles;
+        for i in 0..n {
+            let r = &self.rates[i];
+            let w = self.bins.elapsed(i, now) - 0.5 * self.bins.step_of(i);
+            for k in 0..D {
+                p.x[i][k] += dt * self.v_half[i][k];
+                p.v[i][k] = self.v_half[i][k] + w * r.dv[k];
+            }
+            p.rho[i] = self.rho_half[i] + w * r.drho;
+            p.e[i] = self.e_half[i] + w * r.de;
+        }
+        if self.smoothing.mode != SmoothingMode::Fixed {
+            let rates = &self.rates;
+            smoothing::predict(p, |i| rates[i].dln_rho_planar, dt);
+        }
+        self.counters.plane_reflections +=
+            boundary::reflect_crossings(p, &mut self.v_half, &self.planes) as u64;
+        if let Some((i, pl)) = boundary::escaped(p, &self.planes) {
+            return Err(self.unphysical(
+                i,
+                format!(
+                    "particle crossed the wall {}{} = {} m",
+                    ["x", "y", "z"][pl.axis],
+                    if pl.upper { "_max" } else { "_min" },
+                    pl.pos
+                ),
+            ));
+        }
+        self.t = t_new;
+        self.step += 1;
+        self.dt = dt;
+        self.check()?;
+        self.timing.step_s += lap.lap();
+        let active = self.bins.take_active();
+        self.evaluate_with(Some(&active));
+        lap.lap();
+        // the closing kick of the active particles
+        let p = &mut self.particles;
+        let integrate_rho = self.density_plan.integrated();
+        let mut clipped = 0;
+        let mut clip_energy = 0.0;
+        for i in (0..n).filter(|&i| active[i]) {
+            let half = 0.5 * self.bins.step_of(i);
+            let r = &self.rates[i];
+            for k in 0..D {
+                p.v[i][k] = self.v_half[i][k] + half * r.dv[k];
+            }
+            if integrate_rho {
+                p.rho[i] = self.rho_half[i] + half * r.drho;
+            }
+            p.e[i] = self.e_half[i] + half * r.de;
+            if p.e[i] < 0.0 {
+                clip_energy -= p.m[i] * p.e[i];
+                p.e[i] = 0.0;
+                clipped += 1;
+            }
+        }
+        self.counters.e_clip_energy += clip_energy;
+        self.counters.e_clipped += clipped;
+        if self.density_plan.bounds_after_kick() {
+            // the targets of the inactive particles are NaN: their densities are kept
+            scheme::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
+        }
+        self.wall_work += self.wall.power() * dt;
+        self.check()?;
+        // new steps of the active particles, the limiter and the sleepers it wakes
+        let mut dts = vec![f64::INFINITY; n];
+        let mut finest = (f64::INFINITY, 0, "none");
+        for i in (0..n).filter(|&i| active[i]) {
+            let (d, why) = self.particle_step(i);
+            dts[i] = d;
+            if d < finest.0 {
+                finest = (d, i, why);
+            }
+        }
+        self.bins.restore_active(active);
+        if finest.0.is_finite() {
+            self.collapsed(finest.0, finest.1, finest.2)?;
+            self.dt_limiter = (finest.1, finest.2);
+        }
+        let (nl, p) = (&self.neighbours, &self.particles);
+        self.bins
+            .rebin(|i| dts[i], |i| real_neighbours(nl, p, i), &mut self.woken);
+        // a woken particle's step was cut by `cut`: its opening half kick is reduced by
+        // the half kick over the cut, and the drift it made since by the same velocity
+        let p = &mut self.particles;
+        for &(j, cut) in &self.woken {
+            let r = &self.rates[j];
+            let d = -0.5 * cut;
+            let since = self.bins.elapsed(j, now);
+            for k in 0..D {
+                self.v_half[j][k] += d * r.dv[k];
+                p.x[j][k] += since * d * r.dv[k];
+            }
+            self.rho_half[j] += d * r.drho;
+            self.e_half[j] += d * r.de;
+        }
+        if !self.bins.synchronised() {
+            for i in 0..n {
+                if self.bins.active()[i] {
+                    self.open_step(i);
+                }
+            }
+        }
+        self.counters.woken = self.bins.woken;
+        self.counters.dt_under_resolved = self.bins.under_resolved;
+        self.timing.step_s += lap.lap();
         Ok(dt)
     }
 
@@ -470,21 +733,7 @@ impl<const D: usize> Simulation<D> {
         }
         let mut lap = Lap::start();
         let (dt_stable, who, why) = self.stable_dt_limiter();
-        if self.dt_first == 0.0 {
-            self.dt_first = dt_stable;
-        }
-        // a step that collapsed by many orders of magnitude means a particle is running away
-        if !(dt_stable > self.stepping.dt_collapse * self.dt_first) {
-            let p = &self.particles;
-            return Err(self.unphysical(
-                who,
-                format!(
-                    "time step collapsed to {dt_stable:e} s ({:.1e} of the first step), set by {why} \
-                     (rho = {:e}, e = {:e}, p = {:e}, v = {:?}, h = {:e})",
-                    dt_stable / self.dt_first, p.rho[who], p.e[who], p.p[who], p.v[who], p.h[who]
-                ),
-            ));
-        }
+        self.collapsed(dt_stable, who, why)?;
         let dt = dt_stable.min(dt_limit);
         self.dt_limiter = (who, why);
         self.wall_work += self.wall.power() * dt;
@@ -642,6 +891,26 @@ impl<const D: usize> Simulation<D> {
     pub fn pressure_of(&self, mat: usize, rho: f64, e: f64) -> f64 {
         self.materials[mat].eos.pressure(rho, e)
     }
+}
+
+/// The real neighbours of real particle `i` in `nl`: its real partners and the sources of
+/// its ghost partners (fixed particles left out).
+fn real_neighbours<'a, const D: usize>(
+    nl: &'a NeighbourList,
+    p: &'a Particles<D>,
+    i: usize,
+) -> impl Iterator<Item = usize> + 'a {
+    nl.of(i).iter().filter_map(move |&j| {
+        let j = j as usize;
+        if j < p.n_real {
+            Some(j)
+        } else if j >= p.n_fixed_end {
+            let s = p.src[j] as usize;
+            (s < p.n_real).then_some(s)
+        } else {
+            None
+        }
+    })
 }
 
 #[cfg(test)]

@@ -18,4 +18,5 @@ pub mod particles;
 pub mod refine;
 pub mod smoothing;
 pub mod step_control;
+pub mod timebins;
 pub mod timing;

@@ -348,7 +348,9 @@ pub struct Candidates {
 
 impl Candidates {
     /// Gathers, for each real particle `i < n_real`, every particle `j` (self included)
-    /// with `|x_i - x_j| < radius(i)`, in cell order.
+    /// with `|x_i - x_j| < radius(i)`, in cell order. A radius of 0 marks a particle that
+    /// is not evaluated in this step (individual time steps, `engine::timebins`): it gets
+    /// no candidates and no pair list.
     pub fn gather<const D: usize>(
         &mut self,
         grid: &Grid<D>,
@@ -360,7 +362,9 @@ impl Candidates {
         self.radius.extend((0..n_real).map(&radius));
         let radii = &self.radius;
         fill_chunks(&mut self.chunks, n_real, |i, items| {
-            grid.for_each_within(&x[i], radii[i], |j, _, r2| items.push((j as u32, r2)));
+            if radii[i] > 0.0 {
+                grid.for_each_within(&x[i], radii[i], |j, _, r2| items.push((j as u32, r2)));
+            }
         });
     }
 
@@ -380,10 +384,16 @@ impl Candidates {
                 .sum::<usize>()
     }
 
-    /// The gather radius of real particle `i`, m.
+    /// The gather radius of real particle `i`, m (0: not evaluated in this step).
     #[inline(always)]
     pub fn radius(&self, i: usize) -> f64 {
         self.radius[i]
+    }
+
+    /// Whether real particle `i` has candidates in this step (a gather radius above 0).
+    #[inline(always)]
+    pub fn active(&self, i: usize) -> bool {
+        self.radius[i] > 0.0
     }
 }
 
@@ -397,9 +407,15 @@ impl Candidates {
 /// support can exceed the gather radius of a real particle nearby search for those
 /// (a particle whose `2 h_j` is below the smallest `R` of the cells its support overlaps
 /// cannot have any): in a smooth flow almost none, beside a large-`h` region its rim.
+///
+/// With individual time steps only the particles evaluated in the step (those with
+/// candidates, [`Candidates::active`]) have a list ([`NeighbourList::listed`]); the others'
+/// lists are empty and their rates are kept from their last evaluation.
 #[derive(Debug, Clone, Default)]
 pub struct NeighbourList {
     chunks: Vec<Chunk<u32>>,
+    /// Whether each real particle has a list in this step.
+    listed: Vec<bool>,
     /// Candidates of the lists built without given candidates (radius `2 h_i`).
     own: Candidates,
     /// Per grid cell, the smallest gather radius of the real particles in it.
@@ -420,6 +436,18 @@ impl NeighbourList {
         self.pairs
     }
 
+    /// Whether real particle `i` is evaluated in this step (has a list): every real
+    /// particle with global steps, the active ones with individual steps.
+    #[inline(always)]
+    pub fn listed(&self, i: usize) -> bool {
+        self.listed[i]
+    }
+
+    /// Whether every real particle has a list (no particle is inactive in this step).
+    pub fn complete(&self) -> bool {
+        self.listed.iter().all(|&l| l)
+    }
+
     /// Heap memory held, bytes.
     pub fn heap_bytes(&self) -> usize {
         self.chunks
@@ -428,6 +456,7 @@ impl NeighbourList {
             .sum::<usize>()
             + self.own.heap_bytes()
             + self.r_min.capacity() * 8
+            + self.listed.capacity()
             + self
                 .extra
                 .iter()
@@ -465,7 +494,7 @@ impl NeighbourList {
         // particle j must search only if a real m with R_m <= r_mj < 2 h_j can exist
         self.r_min.clear();
         self.r_min.resize(grid.cells(), f64::INFINITY);
-        for i in 0..n_real {
+        for i in (0..n_real).filter(|&i| cands.active(i)) {
             let c = grid.cell_index(&x[i]);
             self.r_min[c] = self.r_min[c].min(cands.radius(i));
         }
@@ -484,7 +513,7 @@ impl NeighbourList {
                     let mut add = |m: usize, r2: f64| {
                         if m < n_real && m != j && r2 < reach * reach {
                             let rm = cands.radius(m);
-                            if r2 >= rm * rm {
+                            if rm > 0.0 && r2 >= rm * rm {
                                 out.push((m as u32, j as u32));
                             }
                         }
@@ -506,6 +535,8 @@ impl NeighbourList {
         for (m, j) in found.into_iter().flatten() {
             self.extra[m as usize].push(j);
         }
+        self.listed.clear();
+        self.listed.extend((0..n_real).map(|i| cands.active(i)));
         let extra = &self.extra;
         fill_chunks(&mut self.chunks, n_real, |i, items| {
             let hi = h[i];

@@ -144,6 +144,10 @@ pub fn h_upper(prm: &SmoothingParams, h_old: f64) -> f64 {
 /// step are filtered from: every particle within `2 max(h_i, h_upper(h_old_i))` of each
 /// real particle `i` (`h` the current, predicted smoothing lengths), which covers every
 /// `h_i` the step can use.
+///
+/// With `active` (individual time steps) only the particles marked in it gather; the
+/// others keep their `h` and get no candidates. With a fixed `h` (`SmoothingMode::Fixed`)
+/// the radius is `2 h_i`.
 pub fn gather_candidates<const D: usize>(
     cands: &mut Candidates,
     grid: &Grid<D>,
@@ -151,9 +155,17 @@ pub fn gather_candidates<const D: usize>(
     h: &[f64],
     h_old: &[f64],
     prm: &SmoothingParams,
+    active: Option<&[bool]>,
 ) {
+    let fixed = prm.mode == SmoothingMode::Fixed;
     cands.gather(grid, x, h_old.len(), |i| {
-        2.0 * h[i].max(h_upper(prm, h_old[i])) * (1.0 + 1e-12)
+        if active.is_some_and(|a| !a[i]) {
+            0.0
+        } else if fixed {
+            2.0 * h[i] * (1.0 + 1e-12)
+        } else {
+            2.0 * h[i].max(h_upper(prm, h_old[i])) * (1.0 + 1e-12)
+        }
     });
 }
 
@@ -176,6 +188,10 @@ pub fn correct<const D: usize>(
         .into_par_iter()
         .with_min_len(256)
         .map(|i| {
+            if !cands.active(i) {
+                // not evaluated in this step (individual time steps): h as predicted
+                return (p.h[i], false);
+            }
             let (mut h, mut hit) = prm.clamp(p.h[i], h_old[i]);
             for _ in 0..prm.max_iterations {
                 let r2max = 4.0 * h * h;
@@ -249,7 +265,7 @@ mod tests {
             ..Default::default()
         };
         let mut grid_cands = Candidates::default();
-        gather_candidates(&mut grid_cands, &grid, &base.x, &base.h, &h_old, &prm);
+        gather_candidates(&mut grid_cands, &grid, &base.x, &base.h, &h_old, &prm, None);
         let grid = &grid_cands;
         let mut p = base.clone();
         correct(&mut p, grid, &h_old, &prm, 1);

@@ -26,6 +26,9 @@ pub struct StepParams {
     /// little within the step: water slamming into a wall at 2 km/s doubled its density
     /// within a few steps of 30 % and the chamber gained 10 % of its energy.
     pub density_change: f64,
+    /// Individual time steps: levels of power-of-two bins below the longest step
+    /// ([`crate::engine::timebins`]; 0 = one global step for every particle).
+    pub levels: u32,
 }
 
 impl Default for StepParams {
@@ -36,6 +39,7 @@ impl Default for StepParams {
             c2_floor: 1e-12,
             dt_collapse: 1e-7,
             density_change: 0.0,
+            levels: 0,
         }
     }
 }
@@ -59,51 +63,73 @@ pub fn stable_dt_limiter<const D: usize>(
     t: f64,
     wall: (f64, usize),
 ) -> (f64, usize, &'static str) {
-    let xi = stepping.courant;
-    let (a, b) = scheme.signal_coefficients();
     let mut best = (f64::INFINITY, 0usize, "none");
-    let mut take = |dt: f64, i: usize, why: &'static str| {
+    for i in 0..p.n_real {
+        let (dt, why) = particle_dt(p, rates, materials, scheme, stepping, t, i);
         if dt < best.0 {
             best = (dt, i, why);
         }
-    };
-    for i in 0..p.n_real {
-        let r = &rates[i];
-        let h = p.h[i];
-        let c = p.c[i];
-        let hdiv = h * r.divv.abs();
-        // the viscous term uses the larger of h|div v| and the largest pair mu_ij
-        let denom = hdiv + c + 1.2 * (a * c + b * hdiv.max(r.mu_max));
-        if denom > 0.0 {
-            take(xi * h / denom, i, "CFL (19)");
-        }
-        if r.v_rel_max > 0.0 {
-            take(xi * h / r.v_rel_max, i, "relative speed of a neighbour");
-        }
-        // the density may change by at most a fraction xi per step (the paper's
-        // continuity form can differ from rho div v near large density contrasts)
-        if r.drho != 0.0 {
-            let f = if stepping.density_change > 0.0 {
-                stepping.density_change
-            } else {
-                xi
-            };
-            take(f * p.rho[i] / r.drho.abs(), i, "density change");
-        }
-        let acc = norm2(&r.dv).sqrt();
-        if acc > 0.0 {
-            take(xi * (h / acc).sqrt(), i, "acceleration");
-        }
-        if detonation::unburnt(p, i, t) {
-            let mat = &materials[p.mat[i] as usize];
-            if let Some(ex) = mat.explosive {
-                take(xi * h / ex.velocity, i, "detonation front");
-            }
-        }
     }
-    take(wall.0, wall.1, "wall repulsion");
+    if wall.0 < best.0 {
+        best = (wall.0, wall.1, "wall repulsion");
+    }
     if stepping.dt_max > 0.0 && stepping.dt_max < best.0 {
         best = (stepping.dt_max, 0, "dt_max");
+    }
+    best
+}
+
+/// The stable step of real particle `i` by the criteria of [`stable_dt_limiter`] other
+/// than the wall's and `dt_max`, with the criterion that set it (infinite, "none", for a
+/// particle that nothing limits).
+pub fn particle_dt<const D: usize>(
+    p: &Particles<D>,
+    rates: &[Rates<D>],
+    materials: &[Material],
+    scheme: &SchemeParams,
+    stepping: &StepParams,
+    t: f64,
+    i: usize,
+) -> (f64, &'static str) {
+    let xi = stepping.courant;
+    let (a, b) = scheme.signal_coefficients();
+    let mut best = (f64::INFINITY, "none");
+    let mut take = |dt: f64, why: &'static str| {
+        if dt < best.0 {
+            best = (dt, why);
+        }
+    };
+    let r = &rates[i];
+    let h = p.h[i];
+    let c = p.c[i];
+    let hdiv = h * r.divv.abs();
+    // the viscous term uses the larger of h|div v| and the largest pair mu_ij
+    let denom = hdiv + c + 1.2 * (a * c + b * hdiv.max(r.mu_max));
+    if denom > 0.0 {
+        take(xi * h / denom, "CFL (19)");
+    }
+    if r.v_rel_max > 0.0 {
+        take(xi * h / r.v_rel_max, "relative speed of a neighbour");
+    }
+    // the density may change by at most a fraction xi per step (the paper's
+    // continuity form can differ from rho div v near large density contrasts)
+    if r.drho != 0.0 {
+        let f = if stepping.density_change > 0.0 {
+            stepping.density_change
+        } else {
+            xi
+        };
+        take(f * p.rho[i] / r.drho.abs(), "density change");
+    }
+    let acc = norm2(&r.dv).sqrt();
+    if acc > 0.0 {
+        take(xi * (h / acc).sqrt(), "acceleration");
+    }
+    if detonation::unburnt(p, i, t) {
+        let mat = &materials[p.mat[i] as usize];
+        if let Some(ex) = mat.explosive {
+            take(xi * h / ex.velocity, "detonation front");
+        }
     }
     best
 }

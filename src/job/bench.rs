@@ -210,7 +210,7 @@ pub fn time_steps<const D: usize>(
         match sim.advance(f64::INFINITY) {
             Ok(_) => {
                 pairs += sim.pairs;
-                psteps += sim.particles.n_real as u64;
+                psteps += sim.updates;
                 done += 1;
             }
             Err(e) => stopped = Some(e.to_string()),

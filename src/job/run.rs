@@ -164,7 +164,7 @@ impl<const D: usize> Running<D> {
     fn record(&mut self, obs: &dyn RunObserver, opts: &RunOptions, t_end: f64) -> bool {
         let sim = &self.sim;
         self.history.push(history_row(sim, &self.names));
-        self.particle_steps += sim.particles.n_real as u64;
+        self.particle_steps += sim.updates;
         self.pair_count += sim.pairs;
         self.gauges.sample(sim);
         if sim.step.is_multiple_of(mixing::RATIO_EVERY) {

@@ -92,10 +92,11 @@ pub fn hold_unburnt<const D: usize>(
     p: &Particles<D>,
     t: f64,
     rates: &mut [Rates<D>],
+    active: impl Fn(usize) -> bool,
 ) {
     if model == UnburntModel::Hold {
         for (i, r) in rates.iter_mut().enumerate().take(p.n_real) {
-            if unburnt(p, i, t) {
+            if active(i) && unburnt(p, i, t) {
                 *r = Rates::default();
             }
         }

@@ -276,6 +276,7 @@ fn simulation<const D: usize>(
         courant: case.time.courant,
         dt_max: case.time.dt_max,
         density_change: case.time.density_change,
+        levels: case.time.levels,
         ..Default::default()
     };
     let mut sim = Simulation::new(

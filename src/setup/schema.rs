@@ -98,6 +98,11 @@ pub struct Time {
     /// Largest relative density change of a particle per step (0 = the Courant number).
     #[serde(default)]
     pub density_change: f64,
+    /// Individual time steps: levels of power-of-two bins below the longest step, each
+    /// particle on the longest step its own stable step allows (0 = one global step;
+    /// docs/equations.md section 6).
+    #[serde(default)]
+    pub levels: u32,
 }
 
 fn default_max_steps() -> u64 {

@@ -164,6 +164,31 @@ impl CaseSource {
                 format!("expected 0 < courant <= 1, got {}", t.courant),
             ));
         }
+        if t.levels != 0 && !(3..=30).contains(&t.levels) {
+            return Err(self.err(
+                "time.levels",
+                format!(
+                    "expected 0 (one global step) or 3 to 30 levels of individual steps, got {}",
+                    t.levels
+                ),
+            ));
+        }
+        if t.levels > 0 {
+            if c.scheme.kind == crate::physics::scheme::SchemeKind::Riemann {
+                return Err(self.err(
+                    "time.levels",
+                    "individual time steps are not available with scheme.kind = \"riemann\" \
+                     (its gradients need every neighbour evaluated together); use levels = 0",
+                ));
+            }
+            if c.smoothing.mode == crate::engine::smoothing::SmoothingMode::Density {
+                return Err(self.err(
+                    "time.levels",
+                    "individual time steps are not available with smoothing.mode = \"density\" \
+                     (h from a summation density over every particle); use levels = 0",
+                ));
+            }
+        }
         Ok(())
     }
 

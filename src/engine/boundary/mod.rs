@@ -596,7 +596,7 @@ mod tests {
         }];
         let mut rates = vec![crate::physics::scheme::Rates::<1>::default()];
         let mut w = WallRepulsion::default();
-        w.apply(&wall, &p, &[], 0.3, &mut rates);
+        w.apply(&wall, &p, &[], 0.3, &mut rates, |_| true);
         assert!((w.range() - 0.01).abs() < 1e-15);
         let a = (4096.0 - 16.0) / 0.005;
         assert!((rates[0].dv[0] - a).abs() < 1e-9 * a);

@@ -39,7 +39,7 @@ pub fn wall_repulsion(r: f64, r0: f64, d_coef: f64) -> f64 {
 /// and within the repulsion the step is at most `1/omega = r0/sqrt(8 D)` (half the
 /// leapfrog's stability limit for the force's linear rise `8 D (r0 - r)/r0^2` at its
 /// onset) and at most `xi sqrt(r/a)`.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct WallRepulsion {
     /// Smallest stable step of the particles under the wall repulsion, s, and which.
     dt: (f64, usize),
@@ -49,6 +49,10 @@ pub struct WallRepulsion {
     d: f64,
     /// Power of the wall repulsion at the current state, W/m^(3-d).
     power: f64,
+    /// Per real particle: its own step limit, s (infinite away from the walls), and its
+    /// wall acceleration per axis, m/s^2, as of its last evaluation.
+    dt_of: Vec<f64>,
+    acc_of: Vec<[f64; 3]>,
 }
 
 impl Default for WallRepulsion {
@@ -58,6 +62,8 @@ impl Default for WallRepulsion {
             r0: 0.0,
             d: 0.0,
             power: 0.0,
+            dt_of: Vec::new(),
+            acc_of: Vec::new(),
         }
     }
 }
@@ -79,10 +85,18 @@ impl WallRepulsion {
         self.dt
     }
 
-    /// Adds the repulsion of every repelling plane to the real particles' accelerations
-    /// `rates[i].dv` and records its step limit and power (see the type's doc); `xi` is the
-    /// Courant number. The constants are set at the first call that finds a wall, from
-    /// the particles and the materials' detonation velocities.
+    /// The step limit of real particle `i` as of its last evaluation, s (infinite away
+    /// from the walls and without walls).
+    pub fn step_limit_of(&self, i: usize) -> f64 {
+        self.dt_of.get(i).copied().unwrap_or(f64::INFINITY)
+    }
+
+    /// Adds the repulsion of every repelling plane to the accelerations `rates[i].dv` of
+    /// the real particles evaluated in this step (`active(i)`; all with global steps) and
+    /// records their step limits and the power (see the type's doc); `xi` is the Courant
+    /// number. The constants are set at the first call that finds a wall, from the
+    /// particles and the materials' detonation velocities. The step limit and the power
+    /// cover every real particle, the others' as of their last evaluation.
     pub fn apply<const D: usize>(
         &mut self,
         planes: &[Plane],
@@ -90,10 +104,18 @@ impl WallRepulsion {
         materials: &[Material],
         xi: f64,
         rates: &mut [Rates<D>],
+        active: impl Fn(usize) -> bool,
     ) {
         self.dt = (f64::INFINITY, 0);
         if !planes.iter().any(|pl| pl.kind.repels()) {
             return;
+        }
+        let n = p.n_real;
+        self.dt_of.resize(n, f64::INFINITY);
+        self.acc_of.resize(n, [0.0; 3]);
+        for i in (0..n).filter(|&i| active(i)) {
+            self.dt_of[i] = f64::INFINITY;
+            self.acc_of[i] = [0.0; 3];
         }
         if self.r0 == 0.0 {
             let walls: Vec<&Plane> = planes.iter().filter(|pl| pl.kind.repels()).collect();
@@ -120,9 +142,8 @@ impl WallRepulsion {
         }
         let r0 = self.r0;
         let t_stiff = r0 / (8.0 * self.d).sqrt();
-        let mut power = 0.0;
         for pl in planes.iter().filter(|pl| pl.kind.repels()) {
-            for i in 0..p.n_real {
+            for i in (0..n).filter(|&i| active(i)) {
                 let r = pl.depth(p.x[i][pl.axis]);
                 // speed toward the wall: no step may carry a particle near the wall across
                 // more than a fraction xi of its distance to it, or it lands deep inside the
@@ -134,22 +155,27 @@ impl WallRepulsion {
                 };
                 if r < 2.0 * p.h[i].max(r0) && toward > 0.0 {
                     let dt = (xi * (r - r0) / toward).max(t_stiff);
-                    if dt < self.dt.0 {
-                        self.dt = (dt, i);
-                    }
+                    self.dt_of[i] = self.dt_of[i].min(dt);
                 }
                 let a = wall_repulsion(r, r0, self.d);
                 if a != 0.0 {
                     // and resolve the repulsion itself: its stiffness and the distance
                     let dt = (xi * (r / a).sqrt()).min(t_stiff);
-                    if dt < self.dt.0 {
-                        self.dt = (dt, i);
-                    }
+                    self.dt_of[i] = self.dt_of[i].min(dt);
                     // the force points into the fluid
                     let an = if pl.upper { -a } else { a };
                     rates[i].dv[pl.axis] += an;
-                    power += p.m[i] * an * p.v[i][pl.axis];
+                    self.acc_of[i][pl.axis] += an;
                 }
+            }
+        }
+        let mut power = 0.0;
+        for i in 0..n {
+            if self.dt_of[i] < self.dt.0 {
+                self.dt = (self.dt_of[i], i);
+            }
+            for k in 0..D {
+                power += p.m[i] * self.acc_of[i][k] * p.v[i][k];
             }
         }
         self.power = power;

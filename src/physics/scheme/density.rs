@@ -25,6 +25,9 @@ pub fn summation_density<const D: usize>(
         .into_par_iter()
         .with_min_len(128)
         .map(|i| {
+            if !nl.listed(i) {
+                return pr.rho[i];
+            }
             let (num, _) = same_material_sums(pr, nl, i, mode);
             num
         })
@@ -66,7 +69,13 @@ pub fn number_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList, 
     let rho: Vec<f64> = (0..n)
         .into_par_iter()
         .with_min_len(128)
-        .map(|i| number_density_of(pr, nl, i, mode))
+        .map(|i| {
+            if nl.listed(i) {
+                number_density_of(pr, nl, i, mode)
+            } else {
+                pr.rho[i]
+            }
+        })
         .collect();
     p.rho[..n].copy_from_slice(&rho);
 }
@@ -123,6 +132,10 @@ pub fn hybrid_targets<const D: usize>(
         .into_par_iter()
         .with_min_len(128)
         .map(|i| {
+            if !nl.listed(i) {
+                // not evaluated in this step: no target, the density is kept
+                return (f64::NAN, false);
+            }
             let mi = p.mat[i];
             let g = geo.map_or(1.0, |g| g[i]);
             if number.get(mi as usize).copied().unwrap_or(false) {
@@ -159,7 +172,7 @@ pub fn floor_targets<const D: usize>(
         .with_min_len(128)
         .map(|i| {
             let mi = p.mat[i];
-            if nl.of(i).iter().any(|&j| p.mat[j as usize] != mi) {
+            if !nl.listed(i) || nl.of(i).iter().any(|&j| p.mat[j as usize] != mi) {
                 return (0.0, false);
             }
             let g = geo.map_or(1.0, |g| g[i]);
@@ -171,7 +184,8 @@ pub fn floor_targets<const D: usize>(
 }
 
 /// Applies [`hybrid_targets`]: the summation density in the interior, at least the
-/// summation density at interfaces. Returns how many densities were changed.
+/// summation density at interfaces (a NaN target, a particle not evaluated in this step,
+/// changes nothing). Returns how many densities were changed.
 pub fn apply_hybrid(rho: &mut [f64], targets: &[(f64, bool)]) -> usize {
     let mut count = 0;
     for (r, &(sum, interior)) in rho.iter_mut().zip(targets) {
@@ -192,6 +206,9 @@ pub fn shepard_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList,
         .into_par_iter()
         .with_min_len(128)
         .map(|i| {
+            if !nl.listed(i) {
+                return pr.rho[i];
+            }
             let (num, den) = same_material_sums(pr, nl, i, mode);
             if den > 0.0 {
                 num / den

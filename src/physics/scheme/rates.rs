@@ -177,7 +177,8 @@ fn pack<const D: usize>(
         });
 }
 
-/// Computes the rates of eq. (17) for every real particle over its neighbour list.
+/// Computes the rates of eq. (17) for every real particle over its neighbour list (those
+/// with a list, [`NeighbourList::listed`]).
 pub fn compute_rates<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
@@ -193,7 +194,11 @@ pub fn compute_rates<const D: usize>(
         .with_min_len(128)
         .enumerate()
         .for_each(|(i, r)| {
-            *r = rates_of(i, p, nl, prm, geo, pd);
+            // a particle without a list is not evaluated in this step (individual time
+            // steps): its rates are those of its last evaluation
+            if nl.listed(i) {
+                *r = rates_of(i, p, nl, prm, geo, pd);
+            }
         });
 }
 
