@@ -208,6 +208,53 @@ impl<const D: usize> Grid<D> {
     }
 }
 
+impl<const D: usize> Grid<D> {
+    /// Appends `(j, |q - x_j|^2)` to `out` for every particle `j` with
+    /// `|q - x_j| < radius`, in the order of [`Grid::for_each_within`]. Branch-free: each
+    /// scanned particle is written and kept by advancing the length, so that the ~1/3 of
+    /// them inside the ball cost no mispredicted branch.
+    #[inline(always)]
+    pub fn gather_into(&self, q: &Vector<D>, radius: f64, out: &mut Vec<(u32, f64)>) {
+        let r2max = radius * radius;
+        let Some((lo, hi)) = self.block(q, radius) else {
+            return;
+        };
+        let mut idx = lo;
+        loop {
+            let mut base = 0;
+            for k in 1..D {
+                base += idx[k] * self.strides[k];
+            }
+            let a = self.start[base + lo[0]] as usize;
+            let b = self.start[base + hi[0] + 1] as usize;
+            let mut len = out.len();
+            out.resize(len + (b - a), (0, 0.0));
+            for (xj, &j) in self.xs[a..b].iter().zip(&self.sorted[a..b]) {
+                let mut r2 = 0.0;
+                for k in 0..D {
+                    let d = q[k] - xj[k];
+                    r2 += d * d;
+                }
+                out[len] = (j, r2);
+                len += (r2 < r2max) as usize;
+            }
+            out.truncate(len);
+            let mut k = 1;
+            loop {
+                if k >= D {
+                    return;
+                }
+                if idx[k] < hi[k] {
+                    idx[k] += 1;
+                    break;
+                }
+                idx[k] = lo[k];
+                k += 1;
+            }
+        }
+    }
+}
+
 /// Cell side for a set of smoothing lengths: twice the median `h`, so that particles with a
 /// typical `h` scan `3^D` cells and those with a large `h` scan more (the search stays O(N)
 /// when `h` varies by large factors, as across a blast front).
@@ -363,7 +410,7 @@ impl Candidates {
         let radii = &self.radius;
         fill_chunks(&mut self.chunks, n_real, |i, items| {
             if radii[i] > 0.0 {
-                grid.for_each_within(&x[i], radii[i], |j, _, r2| items.push((j as u32, r2)));
+                grid.gather_into(&x[i], radii[i], items);
             }
         });
     }
@@ -540,12 +587,16 @@ impl NeighbourList {
         let extra = &self.extra;
         fill_chunks(&mut self.chunks, n_real, |i, items| {
             let hi = h[i];
-            for &(j, r2) in cands.of(i) {
+            let c = cands.of(i);
+            // branch-free filter (as in Grid::gather_into)
+            let mut len = items.len();
+            items.resize(len + c.len(), 0);
+            for &(j, r2) in c {
                 let hm = hi.max(h[j as usize]);
-                if j as usize != i && r2 < 4.0 * hm * hm {
-                    items.push(j);
-                }
+                items[len] = j;
+                len += (j as usize != i && r2 < 4.0 * hm * hm) as usize;
             }
+            items.truncate(len);
             items.extend_from_slice(&extra[i]);
         });
         self.pairs = self.chunks.iter().map(|c| c.items.len()).sum();

@@ -61,11 +61,11 @@ pub fn artificial_viscosity(
     rho_ij: f64,
     prm: &SchemeParams,
 ) -> (f64, f64) {
-    if vr >= 0.0 {
-        return (0.0, 0.0);
-    }
+    // zero for receding pairs (vr >= 0), written without a branch: the sign of vr is
+    // close to random among the pairs of a particle, and a mispredicted branch per pair
+    // cost more than the division
     let vphi = prm.eta * h_ij;
-    let phi = h_ij * vr / (r2 + vphi * vphi);
+    let phi = h_ij * vr.min(0.0) / (r2 + vphi * vphi);
     (
         (-prm.alpha * c_ij * phi + prm.beta * phi * phi) / rho_ij,
         -phi,
