@@ -140,11 +140,9 @@ fn grad_pair<const D: usize>(
     match mode {
         PairKernel::Mean => 0.5 * (one::<D>(r, inv_r, hi, ihi) + one::<D>(r, inv_r, hj, ihj)),
         PairKernel::MaxH => {
-            if hi >= hj {
-                one::<D>(r, inv_r, hi, ihi)
-            } else {
-                one::<D>(r, inv_r, hj, ihj)
-            }
+            // a select, not a branch: which of the two is larger is close to random
+            let (h, ih) = if hi >= hj { (hi, ihi) } else { (hj, ihj) };
+            one::<D>(r, inv_r, h, ih)
         }
     }
 }
@@ -230,7 +228,7 @@ fn rates_of<const D: usize>(
     let gas_number = prm.density == DensityMode::GasNumber;
     let number_i = gas_number && prm.is_gas(mati);
     let mut de = 0.0;
-    let mut vrel2 = 0.0;
+    let mut vrel2: f64 = 0.0;
     for &j in nl.of(i) {
         let j = j as usize;
         let rj = &pd[j * s..(j + 1) * s];
@@ -318,13 +316,8 @@ fn rates_of<const D: usize>(
             rhoi * fj[VOL] * vgw
         };
         sum_vol += fj[VOL] * vgw;
-        if mu > acc.mu_max {
-            acc.mu_max = mu;
-        }
-        let v2 = dot(&vij, &vij);
-        if v2 > vrel2 {
-            vrel2 = v2;
-        }
+        acc.mu_max = acc.mu_max.max(mu);
+        vrel2 = vrel2.max(dot(&vij, &vij));
         acc.pairs += 1;
     }
     acc.de = de;
