@@ -623,6 +623,32 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// The branch-free gather returns what the closure scan finds, in the same order.
+    #[test]
+    fn gather_into_equals_the_scan() {
+        let mut x = Vec::new();
+        let mut s = 12345u64;
+        let mut u = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..2000 {
+            x.push([u(), u()]);
+        }
+        let grid = Grid::<2>::build(&x, 0.03);
+        for (k, q) in x.iter().enumerate().step_by(7) {
+            let radius = 0.01 + 0.1 * (k % 5) as f64 / 5.0;
+            let mut a = Vec::new();
+            grid.for_each_within(q, radius, |j, _, r2| a.push((j as u32, r2)));
+            let mut b = vec![(7, 1.0)];
+            grid.gather_into(q, radius, &mut b);
+            assert_eq!(b[0], (7, 1.0));
+            assert_eq!(&b[1..], &a[..]);
+        }
+    }
+
     fn brute<const D: usize>(x: &[Vector<D>], h: &[f64]) -> Vec<Vec<usize>> {
         (0..x.len())
             .map(|i| {

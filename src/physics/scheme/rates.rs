@@ -344,6 +344,24 @@ fn rates_of<const D: usize>(
 mod tests {
     use super::*;
 
+    /// Eqs. (14)-(16) by hand: for an approaching pair `phi = h vr / (r^2 + (eta h)^2)`,
+    /// `Pi = (-alpha c phi + beta phi^2) / rho`; a receding pair feels none.
+    #[test]
+    fn viscosity_is_eq_14_for_approaching_pairs_and_zero_for_receding_ones() {
+        let prm = SchemeParams::default();
+        let (h, c, rho, r2) = (0.01, 340.0, 1.2, 1.0e-4);
+        for vr in [-3.0, -0.5, -1e-6] {
+            let phi = h * vr / (r2 + (prm.eta * h) * (prm.eta * h));
+            let want = (-prm.alpha * c * phi + prm.beta * phi * phi) / rho;
+            let (pi, mu) = artificial_viscosity(vr, r2, h, c, rho, &prm);
+            assert!((pi - want).abs() <= 1e-14 * want.abs(), "{pi} {want}");
+            assert!(pi > 0.0 && (mu + phi).abs() <= 1e-14 * phi.abs());
+        }
+        for vr in [0.0, 1e-6, 2.0] {
+            assert_eq!(artificial_viscosity(vr, r2, h, c, rho, &prm), (0.0, 0.0));
+        }
+    }
+
     /// The branch-free gradient of the pair loop equals the reference [`super::super::pair_grad`]
     /// (eq. (12) with the branches) over both pieces of the kernel and beyond its support.
     #[test]
