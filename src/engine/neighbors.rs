@@ -210,9 +210,11 @@ impl<const D: usize> Grid<D> {
 
 impl<const D: usize> Grid<D> {
     /// Appends `(j, |q - x_j|^2)` to `out` for every particle `j` with
-    /// `|q - x_j| < radius`, in the order of [`Grid::for_each_within`]. Branch-free: each
-    /// scanned particle is written and kept by advancing the length, so that the ~1/3 of
-    /// them inside the ball cost no mispredicted branch.
+    /// `|q - x_j| < radius`, in the order of [`Grid::for_each_within`]. In 2D and 3D
+    /// branch-free: each scanned particle is written and kept by advancing the length, so
+    /// that the ~1/3 of them inside the ball cost no mispredicted branch (chamber: the
+    /// whole run 1.2 times faster). In 1D the cell order is the order along the line, the
+    /// branch is predictable and the plain test is faster (measured: 1.3 times).
     #[inline(always)]
     pub fn gather_into(&self, q: &Vector<D>, radius: f64, out: &mut Vec<(u32, f64)>) {
         let r2max = radius * radius;
@@ -227,6 +229,15 @@ impl<const D: usize> Grid<D> {
             }
             let a = self.start[base + lo[0]] as usize;
             let b = self.start[base + hi[0] + 1] as usize;
+            if D == 1 {
+                for (xj, &j) in self.xs[a..b].iter().zip(&self.sorted[a..b]) {
+                    let d = q[0] - xj[0];
+                    if d * d < r2max {
+                        out.push((j, d * d));
+                    }
+                }
+                return;
+            }
             let mut len = out.len();
             out.resize(len + (b - a), (0, 0.0));
             for (xj, &j) in self.xs[a..b].iter().zip(&self.sorted[a..b]) {
@@ -588,6 +599,16 @@ impl NeighbourList {
         fill_chunks(&mut self.chunks, n_real, |i, items| {
             let hi = h[i];
             let c = cands.of(i);
+            if D == 1 {
+                for &(j, r2) in c {
+                    let hm = hi.max(h[j as usize]);
+                    if j as usize != i && r2 < 4.0 * hm * hm {
+                        items.push(j);
+                    }
+                }
+                items.extend_from_slice(&extra[i]);
+                return;
+            }
             // branch-free filter (as in Grid::gather_into)
             let mut len = items.len();
             items.resize(len + c.len(), 0);

@@ -252,8 +252,13 @@ fn rates_of<const D: usize>(
         let rhoj = fj[RHO];
         let mj = fj[M];
         let ptj = fj[PT];
-        let (pi_ij, mu) =
-            artificial_viscosity(vr, r2, h_ij, 0.5 * (ci + fj[C]), 0.5 * (rhoi + rhoj), prm);
+        // in 1D the receding pairs are contiguous along the line: the early exit is
+        // predictable and cheaper than the branch-free form
+        let (pi_ij, mu) = if D == 1 && vr >= 0.0 {
+            (0.0, 0.0)
+        } else {
+            artificial_viscosity(vr, r2, h_ij, 0.5 * (ci + fj[C]), 0.5 * (rhoi + rhoj), prm)
+        };
         let (press, own) = match prm.momentum {
             MomentumForm::Paper => (pti + ptj, pti),
             MomentumForm::Symmetric => {
