@@ -4,28 +4,11 @@
 //! conserves energy, particles do sleep, and the results do not depend on the thread
 //! count.
 
-use blastsph::exact::riemann::{Primitive, RiemannProblem};
 use blastsph::measure::verify;
 use blastsph::setup::case::CaseSource;
 
 mod common;
-use common::run_case;
-
-fn sod() -> RiemannProblem {
-    RiemannProblem::new(
-        Primitive {
-            rho: 1.0,
-            u: 0.0,
-            p: 1.0,
-        },
-        Primitive {
-            rho: 0.125,
-            u: 0.0,
-            p: 0.1,
-        },
-        1.4,
-    )
-}
+use common::{run_case, sod};
 
 /// With `dt_max` below every particle's stable step all particles share one bin: each
 /// cycle is one kick-drift-kick step of `dt_max`, the global leapfrog's, to the last bit.

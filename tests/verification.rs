@@ -6,26 +6,10 @@ use blastsph::measure::verify;
 use blastsph::setup::case::CaseSource;
 
 mod common;
-use common::run_case;
+use common::{run_case, sod};
 
 fn run_1d(case: &str, set: &[&str]) -> blastsph::job::run::RunReport<1> {
     run_case::<1>(case, set)
-}
-
-fn sod() -> RiemannProblem {
-    RiemannProblem::new(
-        Primitive {
-            rho: 1.0,
-            u: 0.0,
-            p: 1.0,
-        },
-        Primitive {
-            rho: 0.125,
-            u: 0.0,
-            p: 0.1,
-        },
-        1.4,
-    )
 }
 
 /// Sod tube against the exact Riemann solution: L1(rho) <= 0.01 over [0.05, 0.95] with

@@ -633,17 +633,7 @@ impl<const D: usize> Simulation<D> {
         }
         self.counters.plane_reflections +=
             boundary::reflect_crossings(p, &mut self.v_half, &self.planes) as u64;
-        if let Some((i, pl)) = boundary::escaped(p, &self.planes) {
-            return Err(self.unphysical(
-                i,
-                format!(
-                    "particle crossed the wall {}{} = {} m",
-                    ["x", "y", "z"][pl.axis],
-                    if pl.upper { "_max" } else { "_min" },
-                    pl.pos
-                ),
-            ));
-        }
+        self.inside_walls()?;
         self.t = t_new;
         self.step += 1;
         self.dt = dt;
@@ -652,33 +642,12 @@ impl<const D: usize> Simulation<D> {
         let active = self.bins.take_active();
         self.evaluate_with(Some(&active));
         lap.lap();
-        // the closing kick of the active particles
-        let p = &mut self.particles;
-        let integrate_rho = self.density_plan.integrated();
-        let mut clipped = 0;
-        let mut clip_energy = 0.0;
-        for i in (0..n).filter(|&i| active[i]) {
-            let half = 0.5 * self.bins.step_of(i);
-            let r = &self.rates[i];
-            for k in 0..D {
-                p.v[i][k] = self.v_half[i][k] + half * r.dv[k];
-            }
-            if integrate_rho {
-                p.rho[i] = self.rho_half[i] + half * r.drho;
-            }
-            p.e[i] = self.e_half[i] + half * r.de;
-            if p.e[i] < 0.0 {
-                clip_energy -= p.m[i] * p.e[i];
-                p.e[i] = 0.0;
-                clipped += 1;
-            }
-        }
-        self.counters.e_clip_energy += clip_energy;
-        self.counters.e_clipped += clipped;
-        if self.density_plan.bounds_after_kick() {
-            // the targets of the inactive particles are NaN: their densities are kept
-            scheme::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
-        }
+        // the closing kick of the active particles (the hybrid targets of the inactive
+        // ones are NaN: their densities are kept)
+        let halves: Vec<Option<f64>> = (0..n)
+            .map(|i| active[i].then(|| 0.5 * self.bins.step_of(i)))
+            .collect();
+        self.closing_kick(|i| halves[i]);
         self.wall_work += self.wall.power() * dt;
         self.check()?;
         // new steps of the active particles, the limiter and the sleepers it wakes
@@ -765,17 +734,7 @@ impl<const D: usize> Simulation<D> {
         }
         self.counters.plane_reflections +=
             boundary::reflect_crossings(p, &mut self.v_half, &self.planes) as u64;
-        if let Some((i, pl)) = boundary::escaped(p, &self.planes) {
-            return Err(self.unphysical(
-                i,
-                format!(
-                    "particle crossed the wall {}{} = {} m",
-                    ["x", "y", "z"][pl.axis],
-                    if pl.upper { "_max" } else { "_min" },
-                    pl.pos
-                ),
-            ));
-        }
+        self.inside_walls()?;
         self.t += dt;
         self.step += 1;
         self.dt = dt;
@@ -783,15 +742,28 @@ impl<const D: usize> Simulation<D> {
         self.timing.step_s += lap.lap();
         self.evaluate();
         lap.lap();
+        self.closing_kick(|_| Some(half));
+        self.check()?;
+        self.timing.step_s += lap.lap();
+        Ok(dt)
+    }
+
+    /// The closing half kick of the real particles `i` with `half(i) = Some(dt_i / 2)`:
+    /// velocity, energy and (unless it is a kernel sum, which `evaluate` has just
+    /// computed at the new positions and must not be overwritten by the
+    /// continuity-integrated value) density from their half-step values and the new
+    /// rates; a negative internal energy clipped at zero and counted; then the hybrid
+    /// bound of the evaluation, which the kick must not undo.
+    fn closing_kick(&mut self, half: impl Fn(usize) -> Option<f64>) {
+        let n = self.particles.n_real;
         let p = &mut self.particles;
+        let integrate_rho = self.density_plan.integrated();
         let mut clipped = 0;
         let mut clip_energy = 0.0;
-        // With summation density the density is a function of the positions: `evaluate`
-        // has just computed it at x(n+1), and it must not be overwritten by the
-        // continuity-integrated value (which would make the summation density a mere
-        // diagnostic of each evaluation while the state drifts by eq. (17a)).
-        let integrate_rho = self.density_plan.integrated();
         for i in 0..n {
+            let Some(half) = half(i) else {
+                continue;
+            };
             let r = &self.rates[i];
             for k in 0..D {
                 p.v[i][k] = self.v_half[i][k] + half * r.dv[k];
@@ -809,12 +781,24 @@ impl<const D: usize> Simulation<D> {
         self.counters.e_clip_energy += clip_energy;
         self.counters.e_clipped += clipped;
         if self.density_plan.bounds_after_kick() {
-            // the closing kick must not undo the summation bound of the evaluation at x(n+1)
             scheme::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
         }
-        self.check()?;
-        self.timing.step_s += lap.lap();
-        Ok(dt)
+    }
+
+    /// Stops the run if a real particle is found beyond a wall.
+    fn inside_walls(&self) -> Result<(), Unphysical> {
+        match boundary::escaped(&self.particles, &self.planes) {
+            Some((i, pl)) => Err(self.unphysical(
+                i,
+                format!(
+                    "particle crossed the wall {}{} = {} m",
+                    ["x", "y", "z"][pl.axis],
+                    if pl.upper { "_max" } else { "_min" },
+                    pl.pos
+                ),
+            )),
+            None => Ok(()),
+        }
     }
 
     fn unphysical(&self, i: usize, what: String) -> Unphysical {

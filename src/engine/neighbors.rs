@@ -168,18 +168,7 @@ impl<const D: usize> Grid<D> {
         mut f: F,
     ) {
         let r2max = radius * radius;
-        let Some((lo, hi)) = self.block(q, radius) else {
-            return;
-        };
-        // Odometer over the cell block; the innermost axis 0 is contiguous in memory.
-        let mut idx = lo;
-        loop {
-            let mut base = 0;
-            for k in 1..D {
-                base += idx[k] * self.strides[k];
-            }
-            let a = self.start[base + lo[0]] as usize;
-            let b = self.start[base + hi[0] + 1] as usize;
+        self.rows(q, radius, |a, b| {
             for s in a..b {
                 let xj = &self.xs[s];
                 let mut dx = [0.0; D];
@@ -192,23 +181,9 @@ impl<const D: usize> Grid<D> {
                     f(self.sorted[s] as usize, dx, r2);
                 }
             }
-            let mut k = 1;
-            loop {
-                if k >= D {
-                    return;
-                }
-                if idx[k] < hi[k] {
-                    idx[k] += 1;
-                    break;
-                }
-                idx[k] = lo[k];
-                k += 1;
-            }
-        }
+        });
     }
-}
 
-impl<const D: usize> Grid<D> {
     /// Appends `(j, |q - x_j|^2)` to `out` for every particle `j` with
     /// `|q - x_j| < radius`, in the order of [`Grid::for_each_within`]. In 2D and 3D
     /// branch-free: each scanned particle is written and kept by advancing the length, so
@@ -218,19 +193,10 @@ impl<const D: usize> Grid<D> {
     #[inline(always)]
     pub fn gather_into(&self, q: &Vector<D>, radius: f64, out: &mut Vec<(u32, f64)>) {
         let r2max = radius * radius;
-        let Some((lo, hi)) = self.block(q, radius) else {
-            return;
-        };
-        let mut idx = lo;
-        loop {
-            let mut base = 0;
-            for k in 1..D {
-                base += idx[k] * self.strides[k];
-            }
-            let a = self.start[base + lo[0]] as usize;
-            let b = self.start[base + hi[0] + 1] as usize;
+        self.rows(q, radius, |a, b| {
+            let (xs, js) = (&self.xs[a..b], &self.sorted[a..b]);
             if D == 1 {
-                for (xj, &j) in self.xs[a..b].iter().zip(&self.sorted[a..b]) {
+                for (xj, &j) in xs.iter().zip(js) {
                     let d = q[0] - xj[0];
                     if d * d < r2max {
                         out.push((j, d * d));
@@ -240,7 +206,7 @@ impl<const D: usize> Grid<D> {
             }
             let mut len = out.len();
             out.resize(len + (b - a), (0, 0.0));
-            for (xj, &j) in self.xs[a..b].iter().zip(&self.sorted[a..b]) {
+            for (xj, &j) in xs.iter().zip(js) {
                 let mut r2 = 0.0;
                 for k in 0..D {
                     let d = q[k] - xj[k];
@@ -250,6 +216,27 @@ impl<const D: usize> Grid<D> {
                 len += (r2 < r2max) as usize;
             }
             out.truncate(len);
+        });
+    }
+
+    /// Calls `f(a, b)` for each row of the cells that the ball of `radius` around `q`
+    /// overlaps, `a..b` its entries in `sorted`/`xs` (an odometer over the cell block; the
+    /// innermost axis 0 is contiguous in memory), in cell order.
+    #[inline(always)]
+    fn rows(&self, q: &Vector<D>, radius: f64, mut f: impl FnMut(usize, usize)) {
+        let Some((lo, hi)) = self.block(q, radius) else {
+            return;
+        };
+        let mut idx = lo;
+        loop {
+            let mut base = 0;
+            for k in 1..D {
+                base += idx[k] * self.strides[k];
+            }
+            f(
+                self.start[base + lo[0]] as usize,
+                self.start[base + hi[0] + 1] as usize,
+            );
             let mut k = 1;
             loop {
                 if k >= D {

@@ -1,5 +1,6 @@
 //! What the integration tests share: running a case quietly into a temporary folder.
 
+use blastsph::exact::riemann::{Primitive, RiemannProblem};
 use blastsph::job::run::{run, RunOptions, RunReport};
 use blastsph::setup::case::CaseSource;
 
@@ -23,4 +24,23 @@ pub fn run_source<const D: usize>(src: &CaseSource, set: &[&str]) -> RunReport<D
 /// Runs a built-in case (or a case file) by name; see [`run_source`].
 pub fn run_case<const D: usize>(case: &str, set: &[&str]) -> RunReport<D> {
     run_source::<D>(&CaseSource::resolve(case).unwrap(), set)
+}
+
+/// The exact Riemann problem of the built-in `sod` case (Sod 1978: gamma 1.4, left
+/// rho = 1, p = 1, right rho = 0.125, p = 0.1, at rest).
+#[allow(dead_code)]
+pub fn sod() -> RiemannProblem {
+    RiemannProblem::new(
+        Primitive {
+            rho: 1.0,
+            u: 0.0,
+            p: 1.0,
+        },
+        Primitive {
+            rho: 0.125,
+            u: 0.0,
+            p: 0.1,
+        },
+        1.4,
+    )
 }
