@@ -3,10 +3,12 @@
 //!
 //! Time runs in *cycles*. A cycle starts when every particle is synchronised (its rates
 //! evaluated at the same time `t`): with `dt_i` the stable step of particle `i` and
-//! `L = 2^levels` ticks per cycle, the cycle is `dt_top = min(limit, max_i dt_i,
-//! 2^(levels-2) min_i dt_i)` long and particle `i` takes the longest step
-//! `dt_top / 2^b_i <= dt_i`, `b_i` its *bin* (0 the longest). Two levels below the
-//! finest bin of the start stay free for particles whose step shrinks within the cycle.
+//! `2^levels` ticks per cycle, the cycle is `dt_top = dt_min 2^k`, the longest such step
+//! not above `max_i dt_i`, the caller's `limit` and `2^(levels-2) dt_min` (the limit cuts
+//! it if it is shorter), so that the finest particles take exactly their own step.
+//! Particle `i` takes the longest step `dt_top / 2^b_i <= dt_i`, `b_i` its *bin* (0 the
+//! longest). Two levels below the finest bin of the start stay free for particles whose
+//! step shrinks within the cycle.
 //! A particle's step starts and ends on multiples of its step in ticks, so the bins nest
 //! and the cycle ends with every particle synchronised again.
 //!
