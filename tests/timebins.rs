@@ -8,7 +8,7 @@ use blastsph::measure::verify;
 use blastsph::setup::case::CaseSource;
 
 mod common;
-use common::{run_case, sod};
+use common::{run_case, sod, state_after};
 
 /// With `dt_max` below every particle's stable step all particles share one bin: each
 /// cycle is one kick-drift-kick step of `dt_max`, the global leapfrog's, to the last bit.
@@ -57,33 +57,9 @@ fn sod_with_individual_steps_matches_exact_solution() {
 /// individual steps: the same state after a number of substeps with 1 and 2 threads.
 #[test]
 fn individual_steps_do_not_depend_on_thread_count() {
-    let src = CaseSource::resolve("chamber-air").unwrap();
-    let c = src
-        .parse(&["chamber.cells=20".into(), "time.levels=8".into()])
-        .unwrap();
-    let state = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
-            let mut sim = src.build::<2>(&c).unwrap().sim;
-            sim.evaluate();
-            for _ in 0..300 {
-                sim.advance(f64::INFINITY).unwrap();
-            }
-            (
-                sim.particles.x.clone(),
-                sim.particles.v.clone(),
-                sim.particles.rho.clone(),
-                sim.particles.e.clone(),
-                sim.particles.h.clone(),
-                sim.counters.woken,
-            )
-        })
-    };
-    let a = state(1);
-    let b = state(2);
+    let set = ["chamber.cells=20", "time.levels=8"];
+    let a = state_after::<2>("chamber-air", &set, 300, 1);
+    let b = state_after::<2>("chamber-air", &set, 300, 2);
     assert!(a == b, "states differ between 1 and 2 threads");
 }
 

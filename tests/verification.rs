@@ -6,7 +6,7 @@ use blastsph::measure::verify;
 use blastsph::setup::case::CaseSource;
 
 mod common;
-use common::{run_case, sod};
+use common::{run_case, sod, state_after};
 
 fn run_1d(case: &str, set: &[&str]) -> blastsph::job::run::RunReport<1> {
     run_case::<1>(case, set)
@@ -61,30 +61,9 @@ fn liu_book_shock_tube_matches_exact_solution() {
 /// Same state after some steps with 1 and 2 threads (gather form, deterministic order).
 #[test]
 fn results_do_not_depend_on_thread_count() {
-    let src = CaseSource::resolve("sedov2d").unwrap();
-    let c = src.parse(&["particles.spacing=0.01".into()]).unwrap();
-    let state = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| {
-            let mut sim = src.build::<2>(&c).unwrap().sim;
-            sim.evaluate();
-            for _ in 0..40 {
-                sim.advance(f64::INFINITY).unwrap();
-            }
-            (
-                sim.particles.x.clone(),
-                sim.particles.v.clone(),
-                sim.particles.rho.clone(),
-                sim.particles.e.clone(),
-                sim.particles.h.clone(),
-            )
-        })
-    };
-    let a = state(1);
-    let b = state(2);
+    let set = ["particles.spacing=0.01"];
+    let a = state_after::<2>("sedov2d", &set, 40, 1);
+    let b = state_after::<2>("sedov2d", &set, 40, 2);
     assert!(a == b, "states differ between 1 and 2 threads");
 }
 

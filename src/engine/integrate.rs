@@ -627,17 +627,7 @@ impl<const D: usize> Simulation<D> {
             p.rho[i] = self.rho_half[i] + w * r.drho;
             p.e[i] = self.e_half[i] + w * r.de;
         }
-        if self.smoothing.mode != SmoothingMode::Fixed {
-            let rates = &self.rates;
-            smoothing::predict(p, |i| rates[i].dln_rho_planar, dt);
-        }
-        self.counters.plane_reflections +=
-            boundary::reflect_crossings(p, &mut self.v_half, &self.planes) as u64;
-        self.inside_walls()?;
-        self.t = t_new;
-        self.step += 1;
-        self.dt = dt;
-        self.check()?;
+        self.finish_drift(dt, t_new)?;
         self.timing.step_s += lap.lap();
         let active = self.bins.take_active();
         self.evaluate_with(Some(&active));
@@ -728,17 +718,7 @@ impl<const D: usize> Simulation<D> {
             p.rho[i] = self.rho_half[i] + half * r.drho;
             p.e[i] = self.e_half[i] + half * r.de;
         }
-        if self.smoothing.mode != SmoothingMode::Fixed {
-            let rates = &self.rates;
-            smoothing::predict(p, |i| rates[i].dln_rho_planar, dt);
-        }
-        self.counters.plane_reflections +=
-            boundary::reflect_crossings(p, &mut self.v_half, &self.planes) as u64;
-        self.inside_walls()?;
-        self.t += dt;
-        self.step += 1;
-        self.dt = dt;
-        self.check()?;
+        self.finish_drift(dt, self.t + dt)?;
         self.timing.step_s += lap.lap();
         self.evaluate();
         lap.lap();
@@ -783,6 +763,24 @@ impl<const D: usize> Simulation<D> {
         if self.density_plan.bounds_after_kick() {
             scheme::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
         }
+    }
+
+    /// After the drift of a step of `dt` seconds that ends at time `t`: `h` predicted by
+    /// (21), crossings of symmetry planes reflected, a particle beyond a wall stops the run;
+    /// the clock advanced and the state checked.
+    fn finish_drift(&mut self, dt: f64, t: f64) -> Result<(), Unphysical> {
+        let p = &mut self.particles;
+        if self.smoothing.mode != SmoothingMode::Fixed {
+            let rates = &self.rates;
+            smoothing::predict(p, |i| rates[i].dln_rho_planar, dt);
+        }
+        self.counters.plane_reflections +=
+            boundary::reflect_crossings(p, &mut self.v_half, &self.planes) as u64;
+        self.inside_walls()?;
+        self.t = t;
+        self.step += 1;
+        self.dt = dt;
+        self.check()
     }
 
     /// Stops the run if a real particle is found beyond a wall.

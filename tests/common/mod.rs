@@ -44,3 +44,39 @@ pub fn sod() -> RiemannProblem {
         1.4,
     )
 }
+
+/// Positions, velocities, densities, energies and smoothing lengths of a simulation.
+pub type State<const D: usize> = (Vec<[f64; D]>, Vec<[f64; D]>, Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// The state of built-in case `case` with the overrides `set` after `steps` steps
+/// (unlimited step size), computed on a pool of `threads` threads.
+#[allow(dead_code)]
+pub fn state_after<const D: usize>(
+    case: &str,
+    set: &[&str],
+    steps: usize,
+    threads: usize,
+) -> State<D> {
+    let src = CaseSource::resolve(case).unwrap();
+    let sets: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let c = src.parse(&sets).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut sim = src.build::<D>(&c).unwrap().sim;
+        sim.evaluate();
+        for _ in 0..steps {
+            sim.advance(f64::INFINITY).unwrap();
+        }
+        let p = &sim.particles;
+        (
+            p.x.clone(),
+            p.v.clone(),
+            p.rho.clone(),
+            p.e.clone(),
+            p.h.clone(),
+        )
+    })
+}
