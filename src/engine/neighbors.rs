@@ -631,32 +631,6 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    /// The branch-free gather returns what the closure scan finds, in the same order.
-    #[test]
-    fn gather_into_equals_the_scan() {
-        let mut x = Vec::new();
-        let mut s = 12345u64;
-        let mut u = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
-        for _ in 0..2000 {
-            x.push([u(), u()]);
-        }
-        let grid = Grid::<2>::build(&x, 0.03);
-        for (k, q) in x.iter().enumerate().step_by(7) {
-            let radius = 0.01 + 0.1 * (k % 5) as f64 / 5.0;
-            let mut a = Vec::new();
-            grid.for_each_within(q, radius, |j, _, r2| a.push((j as u32, r2)));
-            let mut b = vec![(7, 1.0)];
-            grid.gather_into(q, radius, &mut b);
-            assert_eq!(b[0], (7, 1.0));
-            assert_eq!(&b[1..], &a[..]);
-        }
-    }
-
     fn brute<const D: usize>(x: &[Vector<D>], h: &[f64]) -> Vec<Vec<usize>> {
         (0..x.len())
             .map(|i| {
@@ -692,8 +666,30 @@ mod tests {
         )
     }
 
+    /// [`Grid::gather_into`] (branch-free in 2D and 3D, plain in 1D) returns what the
+    /// closure scan [`Grid::for_each_within`] finds, in the same order, appended to what
+    /// `out` held; the radius of each query is four times the point's `h`.
+    fn gather_equals_scan<const D: usize>(pts: &[(Vec<f64>, f64)]) -> Result<(), TestCaseError> {
+        let (x, h) = cloud::<D>(pts);
+        let grid = Grid::build(&x, cell_size(&h));
+        for (q, &hq) in x.iter().zip(&h) {
+            let mut a = vec![(7, 1.0)];
+            grid.for_each_within(q, 4.0 * hq, |j, _, r2| a.push((j as u32, r2)));
+            let mut b = vec![(7, 1.0)];
+            grid.gather_into(q, 4.0 * hq, &mut b);
+            prop_assert_eq!(&a, &b);
+        }
+        Ok(())
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(40))]
+        #[test]
+        fn gather_into_equals_the_scan(pts in strategy()) {
+            gather_equals_scan::<1>(&pts)?;
+            gather_equals_scan::<2>(&pts)?;
+            gather_equals_scan::<3>(&pts)?;
+        }
         #[test]
         fn grid_pairs_equal_brute_force_1d(pts in strategy()) {
             let (x, h) = cloud::<1>(&pts);
