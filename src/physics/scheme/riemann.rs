@@ -109,6 +109,30 @@ pub fn acoustic_star(
     (p, u)
 }
 
+/// Whether the interface state `(p*, u*)` gives both particles of a pair, `(p_i, u_i)` and
+/// `(p_j, u_j)` (their own pressures and axial velocities), at least the work of their own
+/// pressure: `(p* - p_i)(u_i - u*) >= 0` and `(p* - p_j)(u* - u_j) >= 0`.
+///
+/// A particle's energy rate is `sum_j w_ij p* (u_i - u*)` and its density rate
+/// `rho_i^2 sum_j w_ij (u_i - u*)`, so `De_i/Dt - (p_i/rho_i^2) Drho_i/Dt = sum_j w_ij (p* -
+/// p_i)(u_i - u*)`: the heating beyond the isentrope, which the second law wants `>= 0`.
+/// The first-order acoustic state has `p* - p_i = Z_i (u_i - u*)`, so each term is
+/// `Z_i (u_i - u*)^2 >= 0`; a reconstructed state need not: at a steep expansion the
+/// slope carries the neighbour's higher pressure to the midpoint, and the outer particle
+/// expands doing work at a pressure far above its own, loses energy faster than on its
+/// isentrope, and its pressure falls further (measured: products particles at a
+/// products-air contact drained to `e = 0`, docs/multimaterial.md section 7). A pair whose
+/// reconstructed state fails the test takes half the reconstruction's increments, and if
+/// that fails too the first-order state, which keeps the
+/// pair's total energy exact (one state for both sides) and each particle's heating
+/// non-negative; the floors applied after it (`p* >= 0` between gases, `p* >= min(p_i,
+/// p_j, 0)`) only raise `p*` where it lies below a particle's own pressure, which keeps
+/// the signs.
+#[inline(always)]
+pub fn heats_both(ps: f64, us: f64, (p_i, u_i): (f64, f64), (p_j, u_j): (f64, f64)) -> bool {
+    (ps - p_i) * (u_i - us) >= 0.0 && (ps - p_j) * (us - u_j) >= 0.0
+}
+
 /// Per-particle gradients for the reconstruction, packed in `out` as `D` components of
 /// `grad p` followed by the `D x D` matrix `dv_a/dx_k` (row `a`), for every particle of
 /// the store (ghosts: their source's, mirrored; zero for fixed particles), over the neighbours of the same
@@ -382,8 +406,25 @@ fn rates_of<const D: usize>(
             };
             (pi, ui + ext_i, pj, uj - ext_j)
         };
-        let (mut ps, us) =
-            acoustic_star(p_l, u_l, rci, p_r, u_r, (p.rho[j], p.c[j]), prm.shock_slope);
+        let rcj = (p.rho[j], p.c[j]);
+        let (mut ps, mut us) = (0.0, 0.0);
+        // the second-law fallback (see `heats_both`): the reconstruction's increments
+        // halved, then the first-order state, which always passes
+        for (k, phi) in [1.0, 0.5, 0.0].into_iter().enumerate() {
+            let at = |own: f64, rec: f64| own + phi * (rec - own);
+            (ps, us) = acoustic_star(
+                at(pi, p_l),
+                at(ui, u_l),
+                rci,
+                at(pj, p_r),
+                at(uj, u_r),
+                rcj,
+                prm.shock_slope,
+            );
+            if k == 2 || heats_both(ps, us, (pi, ui), (pj, uj)) {
+                break;
+            }
+        }
         // a gas cannot take tension: between gases the interface pressure of an opening
         // pair stays >= 0; otherwise >= the lower of the two pressures if that is negative
         // (a liquid under tension, docs/multimaterial.md)
@@ -555,6 +596,38 @@ mod tests {
                 power.abs() < 1e-12 * pscale,
                 "{limiter:?}: energy rate {power}"
             );
+        }
+    }
+
+    /// The second law per particle: every particle's energy rate is at least the work of
+    /// its own pressure on its own density rate, `De_i/Dt >= (p_i/rho_i^2) Drho_i/Dt`, for a
+    /// random two-material state of 1000:1 masses with every limiter (the reconstructed
+    /// states are second order and would break it; the fallback of `heats_both` keeps it).
+    #[test]
+    fn every_particle_heats_at_least_isentropically() {
+        let p = random_particles(300, 4242);
+        let hmax = p.h.iter().cloned().fold(0.0, f64::max);
+        let grid = Grid::build(&p.x, 2.0 * hmax);
+        let mut nl = NeighbourList::default();
+        nl.rebuild(&grid, &p.x, &p.h, p.n_real);
+        for limiter in [Limiter::None, Limiter::Minmod, Limiter::VanLeer] {
+            let prm = SchemeParams {
+                kind: super::super::SchemeKind::Riemann,
+                limiter,
+                gas_mask: 0b01,
+                ..Default::default()
+            };
+            let mut out = Vec::new();
+            compute_rates(&p, &nl, &prm, None, &mut Vec::new(), &mut out);
+            for (i, r) in out.iter().enumerate() {
+                let own = pressure(&p, &prm, i);
+                let isentropic = own / (p.rho[i] * p.rho[i]) * r.drho;
+                assert!(
+                    r.de - isentropic >= -1e-12 * (r.de.abs() + isentropic.abs()),
+                    "{limiter:?}, particle {i}: de {} < isentropic {isentropic}",
+                    r.de
+                );
+            }
         }
     }
 
