@@ -35,17 +35,24 @@
 //! (p_i + p_j)/2`, `u* = (u_i + u_j)/2` these are the volume continuity and the symmetric
 //! momentum forms) and `S_ij = 1/rho_bar^2`, `rho_bar = (rho_i + rho_j)/2`, within a material
 //! (bounded weights: with volume weights an expanding neighbour's weight grows as its
-//! density falls, and pairs of products particles ran to zero density).
+//! density falls, and pairs of products particles ran to zero density). The densities in
+//! `S_ij` are bounded below by the kernel's number density (a volume at most
+//! [`VOLUME_BOUND`] times the kernel volume, [`weight_densities`]). Where the
+//! reconstructed state would take a particle's energy below its isentrope, the pair falls
+//! back towards the first-order state ([`heats_both`]), so that every particle's energy
+//! change is its own pressure's work plus a non-negative heating.
 //!
 //! The density is integrated per particle (continuity, with the floor of
 //! [`super::DensityPlan::Floor`]), so a material interface stays sharp; with `density =
 //! "gas_number"` the gases take their number density instead (experimental, measured in
 //! docs/multimaterial.md section 7).
 
-use super::{pair_grad, GeoFactors, Limiter, Rates, SchemeParams};
+use super::{pair_grad, pair_w, GeoFactors, Limiter, Rates, SchemeParams};
 use crate::engine::neighbors::NeighbourList;
 use crate::engine::particles::Particles;
+use crate::physics::kernel;
 use crate::vector::dot;
+use crate::vector::{norm2, sub};
 use rayon::prelude::*;
 
 /// The slope limiter of the reconstruction: `a` is the particle's own gradient projected
@@ -298,14 +305,69 @@ pub fn compute_rates<const D: usize>(
     out: &mut Vec<Rates<D>>,
 ) {
     gradients(p, nl, prm, geo, scratch);
+    let mut rho_w = Vec::new();
+    weight_densities(p, nl, prm, geo, &mut rho_w);
     let grads: &[f64] = scratch;
     out.resize(p.n_real, Rates::default());
     out.par_iter_mut()
         .with_min_len(128)
         .enumerate()
         .for_each(|(i, r)| {
-            *r = rates_of(i, p, nl, prm, geo, grads);
+            *r = rates_of(i, p, nl, prm, geo, grads, &rho_w);
         });
+}
+
+/// The largest ratio of a particle's own volume `m/rho` to its kernel volume
+/// `1/sum_j W_ij` that its pair weights take (see [`weight_densities`]).
+pub const VOLUME_BOUND: f64 = 2.0;
+
+/// The densities that enter the pair weights `S_ij`: each particle's own density, but
+/// never below `m_i / (VOLUME_BOUND V_i)`, `V_i = 1/sum_j W_ij` its kernel volume (the
+/// number-density volume, itself and all its neighbours, every material, ghosts
+/// included; ghosts take their source's, fixed particles their own density).
+///
+/// The continuity density of a particle can run far below what its neighbours' spacing
+/// gives: a heavy products particle flung ahead of the products into air, or bouncing off
+/// a wall, expands by its pairs with the fast light air (measured, 50 x 50 chamber: a
+/// products particle at 2.4e-4 kg/m^3 among air at 2-3 kg/m^3, a volume of 480 m^2 on a
+/// kernel of 2e-4 m^2). With weights `1/(rho_i rho_j)` its neighbours then take its volume,
+/// and their density rates, without bound, and the air beside it went to 1e-8 kg/m^3 and
+/// the step collapsed. Bounding the weights' volume by the kernel volume keeps every pair
+/// weight `V_j W_ij` of order one. Where the continuity density and the spacing agree
+/// (within a factor `VOLUME_BOUND`) the weights are the particles' own: Sod, the water-air
+/// tubes and the 1000:1 contact are unchanged (measured bit for bit). The density and
+/// energy rates still share each pair's weight, so the second law per particle
+/// ([`heats_both`]) and the pairwise conservation hold with any weights.
+fn weight_densities<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    prm: &SchemeParams,
+    geo: Option<&GeoFactors>,
+    out: &mut Vec<f64>,
+) {
+    out.clear();
+    out.extend((0..p.len()).map(|k| p.rho[k] * geo.map_or(1.0, |f| f.g[k])));
+    out[..p.n_real]
+        .par_iter_mut()
+        .with_min_len(128)
+        .enumerate()
+        .for_each(|(i, rho)| {
+            if !nl.listed(i) {
+                return;
+            }
+            let (xi, hi) = (p.x[i], p.h[i]);
+            let mut sum = kernel::w::<D>(0.0, hi);
+            for &j in nl.of(i) {
+                let j = j as usize;
+                let r = norm2(&sub(&xi, &p.x[j])).sqrt();
+                sum += pair_w::<D>(r, hi, p.h[j], prm.pair_kernel);
+            }
+            // planar in quasi-1D geometry, as the kernel sum
+            *rho = rho.max(p.m[i] * sum / VOLUME_BOUND);
+        });
+    for g in p.n_fixed_end..p.len() {
+        out[g] = out[p.src[g] as usize];
+    }
 }
 
 /// The change of `p` and of the axial velocity `u = v . e` from particle `k` over the
@@ -335,6 +397,7 @@ fn rates_of<const D: usize>(
     prm: &SchemeParams,
     geo: Option<&GeoFactors>,
     grads: &[f64],
+    rho_w: &[f64],
 ) -> Rates<D> {
     let xi = p.x[i];
     let vi = p.v[i];
@@ -442,12 +505,13 @@ fn rates_of<const D: usize>(
         }
         let rhoj = p.rho[j] * geo.map_or(1.0, |g| g.g[j]);
         let mj = p.m[j];
-        // the pair's symmetric weight S_ij (see the module doc)
+        // the pair's symmetric weight S_ij (see the module doc), with the weight densities
+        let (ri, rj) = (rho_w[i], rho_w[j]);
         let s_ij = if p.mat[j] == mati {
-            let m = 0.5 * (rhoi + rhoj);
+            let m = 0.5 * (ri + rj);
             1.0 / (m * m)
         } else {
-            1.0 / (rhoi * rhoj)
+            1.0 / (ri * rj)
         };
         let w = 2.0 * mj * s_ij * gw;
         let f = w * ps;
@@ -629,6 +693,63 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// A products particle whose continuity density has collapsed (1e-6 of its own, as
+    /// measured for one flung ahead of the products) among air on a 2D lattice: the air's
+    /// density rates stay of the order of the intact state's (the weights take the kernel
+    /// volume), where with the particles' own densities they grow a millionfold.
+    #[test]
+    fn a_collapsed_neighbour_does_not_drive_the_air() {
+        let dx = 0.01;
+        let mut seeds = Vec::new();
+        let mut rnd = super::super::tests::uniform(99);
+        for a in 0..15 {
+            for b in 0..15 {
+                let heavy = a == 7 && b == 7;
+                let rho = if heavy { 25.0 } else { 1.0 };
+                seeds.push(Seed::<2> {
+                    x: [a as f64 * dx, b as f64 * dx],
+                    v: [100.0 * (rnd() - 0.5), 100.0 * (rnd() - 0.5)],
+                    m: rho * dx * dx,
+                    rho,
+                    e: 1.0,
+                    h: 1.3 * dx,
+                    mat: heavy as u16,
+                    t_burn: f64::INFINITY,
+                });
+            }
+        }
+        let mut p = Particles::from_seeds(&seeds, &[]);
+        for i in 0..p.len() {
+            p.p[i] = 1e5;
+            p.c[i] = if p.mat[i] == 1 { 300.0 } else { 374.0 };
+        }
+        let grid = Grid::build(&p.x, 2.6 * dx);
+        let mut nl = NeighbourList::default();
+        nl.rebuild(&grid, &p.x, &p.h, p.n_real);
+        let prm = SchemeParams {
+            kind: super::super::SchemeKind::Riemann,
+            gas_mask: 0b11,
+            ..Default::default()
+        };
+        let heavy = 7 * 15 + 7;
+        let largest_air_rate = |p: &Particles<2>| {
+            let mut out = Vec::new();
+            compute_rates(p, &nl, &prm, None, &mut Vec::new(), &mut out);
+            (0..p.n_real)
+                .filter(|&i| i != heavy)
+                .map(|i| (out[i].drho / p.rho[i]).abs())
+                .fold(0.0, f64::max)
+        };
+        let intact = largest_air_rate(&p);
+        p.rho[heavy] *= 1e-6;
+        let collapsed = largest_air_rate(&p);
+        assert!(intact > 0.0);
+        assert!(
+            collapsed < 3.0 * intact,
+            "air density rate {collapsed} 1/s against {intact} 1/s intact"
+        );
     }
 
     /// A 1D lattice of equal spacing with a 1000:1 density jump at one pressure and at rest
