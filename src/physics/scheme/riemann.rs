@@ -631,10 +631,7 @@ mod tests {
     #[test]
     fn pair_terms_conserve_momentum_and_energy() {
         let p = random_particles(300, 777);
-        let hmax = p.h.iter().cloned().fold(0.0, f64::max);
-        let grid = Grid::build(&p.x, 2.0 * hmax);
-        let mut nl = NeighbourList::default();
-        nl.rebuild(&grid, &p.x, &p.h, p.n_real);
+        let nl = neighbours(&p, 2.0 * p.h.iter().cloned().fold(0.0, f64::max));
         for limiter in [Limiter::None, Limiter::Minmod, Limiter::VanLeer] {
             let prm = SchemeParams {
                 kind: super::super::SchemeKind::Riemann,
@@ -670,10 +667,7 @@ mod tests {
     #[test]
     fn every_particle_heats_at_least_isentropically() {
         let p = random_particles(300, 4242);
-        let hmax = p.h.iter().cloned().fold(0.0, f64::max);
-        let grid = Grid::build(&p.x, 2.0 * hmax);
-        let mut nl = NeighbourList::default();
-        nl.rebuild(&grid, &p.x, &p.h, p.n_real);
+        let nl = neighbours(&p, 2.0 * p.h.iter().cloned().fold(0.0, f64::max));
         for limiter in [Limiter::None, Limiter::Minmod, Limiter::VanLeer] {
             let prm = SchemeParams {
                 kind: super::super::SchemeKind::Riemann,
@@ -695,6 +689,48 @@ mod tests {
         }
     }
 
+    /// The neighbour lists of `p` with a grid of cell `cell`.
+    fn neighbours<const D: usize>(p: &Particles<D>, cell: f64) -> NeighbourList {
+        let grid = Grid::build(&p.x, cell);
+        let mut nl = NeighbourList::default();
+        nl.rebuild(&grid, &p.x, &p.h, p.n_real);
+        nl
+    }
+
+    /// Particles of spacing `dx` at `x` with velocities `v`, at 1e5 Pa: material 1 where
+    /// `heavy`, of density `rho_heavy`, material 0 at 1 kg/m^3; sound speeds `c[material]`.
+    fn lattice<const D: usize>(
+        x: &[[f64; D]],
+        v: &[[f64; D]],
+        heavy: impl Fn(usize) -> bool,
+        rho_heavy: f64,
+        dx: f64,
+        c: [f64; 2],
+    ) -> (Particles<D>, NeighbourList) {
+        let seeds: Vec<Seed<D>> = (0..x.len())
+            .map(|i| {
+                let rho = if heavy(i) { rho_heavy } else { 1.0 };
+                Seed::<D> {
+                    x: x[i],
+                    v: v[i],
+                    m: rho * dx.powi(D as i32),
+                    rho,
+                    e: 1.0,
+                    h: 1.3 * dx,
+                    mat: heavy(i) as u16,
+                    t_burn: f64::INFINITY,
+                }
+            })
+            .collect();
+        let mut p = Particles::from_seeds(&seeds, &[]);
+        for i in 0..p.len() {
+            p.p[i] = 1e5;
+            p.c[i] = c[p.mat[i] as usize];
+        }
+        let nl = neighbours(&p, 2.6 * dx);
+        (p, nl)
+    }
+
     /// A products particle whose continuity density has collapsed (1e-6 of its own, as
     /// measured for one flung ahead of the products) among air on a 2D lattice: the air's
     /// density rates stay of the order of the intact state's (the weights take the kernel
@@ -702,38 +738,21 @@ mod tests {
     #[test]
     fn a_collapsed_neighbour_does_not_drive_the_air() {
         let dx = 0.01;
-        let mut seeds = Vec::new();
         let mut rnd = super::super::tests::uniform(99);
-        for a in 0..15 {
-            for b in 0..15 {
-                let heavy = a == 7 && b == 7;
-                let rho = if heavy { 25.0 } else { 1.0 };
-                seeds.push(Seed::<2> {
-                    x: [a as f64 * dx, b as f64 * dx],
-                    v: [100.0 * (rnd() - 0.5), 100.0 * (rnd() - 0.5)],
-                    m: rho * dx * dx,
-                    rho,
-                    e: 1.0,
-                    h: 1.3 * dx,
-                    mat: heavy as u16,
-                    t_burn: f64::INFINITY,
-                });
-            }
-        }
-        let mut p = Particles::from_seeds(&seeds, &[]);
-        for i in 0..p.len() {
-            p.p[i] = 1e5;
-            p.c[i] = if p.mat[i] == 1 { 300.0 } else { 374.0 };
-        }
-        let grid = Grid::build(&p.x, 2.6 * dx);
-        let mut nl = NeighbourList::default();
-        nl.rebuild(&grid, &p.x, &p.h, p.n_real);
+        let x: Vec<[f64; 2]> = (0..15 * 15)
+            .map(|k| [(k / 15) as f64 * dx, (k % 15) as f64 * dx])
+            .collect();
+        let v: Vec<[f64; 2]> = x
+            .iter()
+            .map(|_| [100.0 * (rnd() - 0.5), 100.0 * (rnd() - 0.5)])
+            .collect();
+        let heavy = 7 * 15 + 7;
+        let (mut p, nl) = lattice(&x, &v, |i| i == heavy, 25.0, dx, [374.0, 300.0]);
         let prm = SchemeParams {
             kind: super::super::SchemeKind::Riemann,
             gas_mask: 0b11,
             ..Default::default()
         };
-        let heavy = 7 * 15 + 7;
         let largest_air_rate = |p: &Particles<2>| {
             let mut out = Vec::new();
             compute_rates(p, &nl, &prm, None, &mut Vec::new(), &mut out);
@@ -757,29 +776,8 @@ mod tests {
     #[test]
     fn contact_of_1000_to_1_at_one_pressure_is_an_equilibrium() {
         let dx = 0.01;
-        let mut seeds = Vec::new();
-        for i in 0..60 {
-            let heavy = i < 30;
-            let rho = if heavy { 1000.0 } else { 1.0 };
-            seeds.push(Seed::<1> {
-                x: [i as f64 * dx],
-                v: [2.0],
-                m: rho * dx,
-                rho,
-                e: 1.0,
-                h: 1.3 * dx,
-                mat: heavy as u16,
-                t_burn: f64::INFINITY,
-            });
-        }
-        let mut p = Particles::from_seeds(&seeds, &[]);
-        for i in 0..p.len() {
-            p.p[i] = 1e5;
-            p.c[i] = if p.mat[i] == 1 { 1500.0 } else { 374.0 };
-        }
-        let grid = Grid::build(&p.x, 2.6 * dx);
-        let mut nl = NeighbourList::default();
-        nl.rebuild(&grid, &p.x, &p.h, p.n_real);
+        let x: Vec<[f64; 1]> = (0..60).map(|i| [i as f64 * dx]).collect();
+        let (p, nl) = lattice(&x, &[[2.0]; 60], |i| i < 30, 1000.0, dx, [374.0, 1500.0]);
         let prm = SchemeParams {
             kind: super::super::SchemeKind::Riemann,
             gas_mask: 0b01,
