@@ -631,16 +631,7 @@ mod tests {
     #[test]
     fn pair_terms_conserve_momentum_and_energy() {
         let p = random_particles(300, 777);
-        let nl = neighbours(&p, 2.0 * p.h.iter().cloned().fold(0.0, f64::max));
-        for limiter in [Limiter::None, Limiter::Minmod, Limiter::VanLeer] {
-            let prm = SchemeParams {
-                kind: super::super::SchemeKind::Riemann,
-                limiter,
-                gas_mask: 0b01,
-                ..Default::default()
-            };
-            let mut out = Vec::new();
-            compute_rates(&p, &nl, &prm, None, &mut Vec::new(), &mut out);
+        for_each_limiter(&p, |limiter, _, out| {
             let mut tot = [0.0; 3];
             let (mut scale, mut power, mut pscale) = (0.0, 0.0, 0.0);
             for i in 0..p.n_real {
@@ -657,7 +648,7 @@ mod tests {
                 power.abs() < 1e-12 * pscale,
                 "{limiter:?}: energy rate {power}"
             );
-        }
+        });
     }
 
     /// The second law per particle: every particle's energy rate is at least the work of
@@ -667,7 +658,25 @@ mod tests {
     #[test]
     fn every_particle_heats_at_least_isentropically() {
         let p = random_particles(300, 4242);
-        let nl = neighbours(&p, 2.0 * p.h.iter().cloned().fold(0.0, f64::max));
+        for_each_limiter(&p, |limiter, prm, out| {
+            for (i, r) in out.iter().enumerate() {
+                let own = pressure(&p, prm, i);
+                let isentropic = own / (p.rho[i] * p.rho[i]) * r.drho;
+                assert!(
+                    r.de - isentropic >= -1e-12 * (r.de.abs() + isentropic.abs()),
+                    "{limiter:?}, particle {i}: de {} < isentropic {isentropic}",
+                    r.de
+                );
+            }
+        });
+    }
+
+    /// The Riemann rates of `p` (material 0 a gas) with each limiter, handed to `check`.
+    fn for_each_limiter(
+        p: &Particles<3>,
+        mut check: impl FnMut(Limiter, &SchemeParams, &[Rates<3>]),
+    ) {
+        let nl = neighbours(p, 2.0 * p.h.iter().cloned().fold(0.0, f64::max));
         for limiter in [Limiter::None, Limiter::Minmod, Limiter::VanLeer] {
             let prm = SchemeParams {
                 kind: super::super::SchemeKind::Riemann,
@@ -676,16 +685,8 @@ mod tests {
                 ..Default::default()
             };
             let mut out = Vec::new();
-            compute_rates(&p, &nl, &prm, None, &mut Vec::new(), &mut out);
-            for (i, r) in out.iter().enumerate() {
-                let own = pressure(&p, &prm, i);
-                let isentropic = own / (p.rho[i] * p.rho[i]) * r.drho;
-                assert!(
-                    r.de - isentropic >= -1e-12 * (r.de.abs() + isentropic.abs()),
-                    "{limiter:?}, particle {i}: de {} < isentropic {isentropic}",
-                    r.de
-                );
-            }
+            compute_rates(p, &nl, &prm, None, &mut Vec::new(), &mut out);
+            check(limiter, &prm, &out);
         }
     }
 
