@@ -82,7 +82,7 @@ pub fn number_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList, 
 
 /// `m_i sum_j W_ij` over particle `i` itself and all its neighbours.
 #[inline]
-fn number_density_of<const D: usize>(
+pub(super) fn number_density_of<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     i: usize,

@@ -47,12 +47,11 @@
 //! "gas_number"` the gases take their number density instead (experimental, measured in
 //! docs/multimaterial.md section 7).
 
-use super::{pair_grad, pair_w, GeoFactors, Limiter, Rates, SchemeParams};
+use super::density::number_density_of;
+use super::{pair_grad, GeoFactors, Limiter, Rates, SchemeParams};
 use crate::engine::neighbors::NeighbourList;
 use crate::engine::particles::Particles;
-use crate::physics::kernel;
 use crate::vector::dot;
-use crate::vector::{norm2, sub};
 use rayon::prelude::*;
 
 /// The slope limiter of the reconstruction: `a` is the particle's own gradient projected
@@ -130,9 +129,8 @@ pub fn acoustic_star(
 /// isentrope, and its pressure falls further (measured: products particles at a
 /// products-air contact drained to `e = 0`, docs/multimaterial.md section 7). A pair whose
 /// reconstructed state fails the test takes half the reconstruction's increments, and if
-/// that fails too the first-order state, which keeps the
-/// pair's total energy exact (one state for both sides) and each particle's heating
-/// non-negative; the floors applied after it (`p* >= 0` between gases, `p* >= min(p_i,
+/// that fails too the first-order state, which keeps the pair's total energy exact (one
+/// state for both sides) and each particle's heating non-negative; the floors applied after it (`p* >= 0` between gases, `p* >= min(p_i,
 /// p_j, 0)`) only raise `p*` where it lies below a particle's own pressure, which keeps
 /// the signs.
 #[inline(always)]
@@ -352,18 +350,10 @@ fn weight_densities<const D: usize>(
         .with_min_len(128)
         .enumerate()
         .for_each(|(i, rho)| {
-            if !nl.listed(i) {
-                return;
+            if nl.listed(i) {
+                // planar in quasi-1D geometry, as the kernel sum
+                *rho = rho.max(number_density_of(p, nl, i, prm.pair_kernel) / VOLUME_BOUND);
             }
-            let (xi, hi) = (p.x[i], p.h[i]);
-            let mut sum = kernel::w::<D>(0.0, hi);
-            for &j in nl.of(i) {
-                let j = j as usize;
-                let r = norm2(&sub(&xi, &p.x[j])).sqrt();
-                sum += pair_w::<D>(r, hi, p.h[j], prm.pair_kernel);
-            }
-            // planar in quasi-1D geometry, as the kernel sum
-            *rho = rho.max(p.m[i] * sum / VOLUME_BOUND);
         });
     for g in p.n_fixed_end..p.len() {
         out[g] = out[p.src[g] as usize];
