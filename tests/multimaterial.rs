@@ -141,24 +141,30 @@ p = 1e5
             split.0, split.1, split.2, split.3
         )
     };
-    let vmax1 = {
-        let r = run_case::<1>("contact-1d", Some(&case(1)), &[]);
-        let p = &r.sim.particles;
-        (0..p.n_real).map(|i| p.v[i][0].abs()).fold(0.0, f64::max)
-    };
-    let vmax2 = {
-        let r = run_case::<2>("contact-2d", Some(&case(2)), &[]);
-        let p = &r.sim.particles;
-        (0..p.n_real)
-            .map(|i| p.v[i][0].hypot(p.v[i][1]))
-            .fold(0.0, f64::max)
-    };
-    println!(
-        "1000:1 contact: max |v|/c_light = {:.1e} (1D), {:.1e} (2D)",
-        vmax1 / c_light,
-        vmax2 / c_light
-    );
-    assert!(vmax1 < 1e-3 * c_light && vmax2 < 1e-3 * c_light);
+    for density in ["continuity", "gas_number"] {
+        let set = format!("scheme.density={density}");
+        let vmax1 = {
+            let r = run_case::<1>("contact-1d", Some(&case(1)), &[&set]);
+            let p = &r.sim.particles;
+            (0..p.n_real).map(|i| p.v[i][0].abs()).fold(0.0, f64::max)
+        };
+        let vmax2 = {
+            let r = run_case::<2>("contact-2d", Some(&case(2)), &[&set]);
+            let p = &r.sim.particles;
+            (0..p.n_real)
+                .map(|i| p.v[i][0].hypot(p.v[i][1]))
+                .fold(0.0, f64::max)
+        };
+        println!(
+            "1000:1 contact, density {density}: max |v|/c_light = {:.1e} (1D), {:.1e} (2D)",
+            vmax1 / c_light,
+            vmax2 / c_light
+        );
+        assert!(
+            vmax1 < 1e-3 * c_light && vmax2 < 1e-3 * c_light,
+            "density {density}"
+        );
+    }
 }
 
 /// The free-air sphere (1 kg TNT in air, quasi-1D spherical) through the detonation and
@@ -213,14 +219,17 @@ spacing = 0.01
 rho = 1.0
 p = 1e6
 "#;
-    let r = run_case::<2>("mixture", Some(text), &[]);
-    let p = &r.sim.particles;
-    let dev = (0..p.n_real)
-        .map(|i| (p.p[i] / 1e6 - 1.0).abs())
-        .fold(0.0, f64::max);
-    println!(
-        "static mixture: largest pressure deviation {:.2} %",
-        100.0 * dev
-    );
-    assert!(dev < 0.015, "pressure deviation {dev}");
+    for density in ["continuity", "gas_number"] {
+        let set = format!("scheme.density={density}");
+        let r = run_case::<2>("mixture", Some(text), &[&set]);
+        let p = &r.sim.particles;
+        let dev = (0..p.n_real)
+            .map(|i| (p.p[i] / 1e6 - 1.0).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "static mixture, density {density}: largest pressure deviation {:.2} %",
+            100.0 * dev
+        );
+        assert!(dev < 0.015, "density {density}: pressure deviation {dev}");
+    }
 }

@@ -151,6 +151,43 @@ pub fn hybrid_targets<const D: usize>(
         .collect()
 }
 
+/// A gas particle of the Riemann scheme takes its number density (with `density =
+/// "gas_number"`) only where every neighbour is a gas whose mass lies within this factor
+/// of its own (either way); elsewhere it keeps the continuity density with the floor of
+/// [`floor_targets`]. Among particles of equal mass the number density is the summation
+/// density, eq. (9), which tiles the space; it gives every particle in the kernel the same
+/// volume, so across a jump in mass it misjudges both sides:
+/// - a products particle 1000 times heavier than the air around it needs hundreds of air
+///   volumes; on the number density it got one, and its energy, integrated with the
+///   Riemann rates, drained to zero;
+/// - air at 1 kg/m^3 beside products 25 times heavier (at half its spacing, a static
+///   mixture at one pressure) went 22 % above the common pressure;
+/// - a products particle of the contact shield (1.6 times the water's mass) on its number
+///   density lost 60 % of its energy in 5 us, far more than its expansion's work: a gas
+///   particle beside a liquid keeps its continuity density.
+///
+/// Measured in docs/multimaterial.md section 7. A factor 4 lets the daughters of a split
+/// (a quarter of the parent's mass in 2D) sit beside their parents' peers.
+pub const MASS_MATCH: f64 = 4.0;
+
+/// Whether real particle `i` is to take its number density: it and every neighbour are of
+/// materials marked in `number` (the gases), and every neighbour's mass is within
+/// [`MASS_MATCH`] of its own.
+fn mass_matched<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    i: usize,
+    number: &[bool],
+) -> bool {
+    let marked = |j: usize| number.get(p.mat[j] as usize).copied().unwrap_or(false);
+    let mi = p.m[i];
+    marked(i)
+        && nl.of(i).iter().all(|&j| {
+            let j = j as usize;
+            marked(j) && mi <= MASS_MATCH * p.m[j] && p.m[j] <= MASS_MATCH * mi
+        })
+}
+
 /// The floor of [`DensityPlan::Floor`] for every real particle: where all of its
 /// neighbours are of its own material, its summation density (eq. (9) over them; in
 /// quasi-1D geometry the planar sum divided by the factor `g`), capped at `cap[material]`;
@@ -160,10 +197,13 @@ pub fn hybrid_targets<const D: usize>(
 /// material, can be far below the particle's own spacing, so that the self term inflates
 /// it: on the water-air tube the water particle at the contact was lifted from 806 to
 /// 839 kg/m^3 and the first air particles to 2-3 times the contact pressure).
+/// A gas particle of a material marked in `number` whose neighbours match its mass
+/// ([`MASS_MATCH`]) takes its number density outright instead, `(rho, true)`.
 pub fn floor_targets<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     cap: &[f64],
+    number: &[bool],
     mode: PairKernel,
     geo: Option<&[f64]>,
 ) -> Vec<(f64, bool)> {
@@ -171,11 +211,17 @@ pub fn floor_targets<const D: usize>(
         .into_par_iter()
         .with_min_len(128)
         .map(|i| {
-            let mi = p.mat[i];
-            if !nl.listed(i) || nl.of(i).iter().any(|&j| p.mat[j as usize] != mi) {
+            if !nl.listed(i) {
                 return (0.0, false);
             }
             let g = geo.map_or(1.0, |g| g[i]);
+            if mass_matched(p, nl, i, number) {
+                return (number_density_of(p, nl, i, mode) / g, true);
+            }
+            let mi = p.mat[i];
+            if nl.of(i).iter().any(|&j| p.mat[j as usize] != mi) {
+                return (0.0, false);
+            }
             let sum = same_material_sums(p, nl, i, mode).0 / g;
             let c = cap.get(mi as usize).copied().unwrap_or(f64::INFINITY);
             (sum.min(c), false)
@@ -272,7 +318,9 @@ pub enum DensityPlan {
     /// spacing says, which happens in the strong expansion of detonation products: there
     /// pairs of particles ran to zero density (1e-9 kg/m^3) within a few steps while their
     /// neighbours kept 1-10 kg/m^3, and the step collapsed (docs/multimaterial.md).
-    Floor,
+    /// With `gas_number` a gas particle among gas neighbours of alike mass takes its number
+    /// density outright ([`MASS_MATCH`]).
+    Floor { gas_number: bool },
 }
 
 impl DensityPlan {
@@ -292,7 +340,7 @@ impl DensityPlan {
     /// Whether the closing kick is followed by the hybrid bound ([`apply_hybrid`] with the
     /// targets of the evaluation), so that it does not undo it.
     pub fn bounds_after_kick(self) -> bool {
-        matches!(self, DensityPlan::Hybrid { .. } | DensityPlan::Floor)
+        matches!(self, DensityPlan::Hybrid { .. } | DensityPlan::Floor { .. })
     }
 
     /// The kernel-sum density of this plan at the current positions (real particles; the
@@ -313,8 +361,9 @@ impl DensityPlan {
     ) -> Option<usize> {
         match self {
             DensityPlan::Continuity => None,
-            DensityPlan::Floor => {
-                *targets = floor_targets(p, nl, &mats.caps(f64::INFINITY), pair, geo);
+            DensityPlan::Floor { gas_number } => {
+                let number: Vec<bool> = mats.gas.iter().map(|&g| gas_number && g).collect();
+                *targets = floor_targets(p, nl, &mats.caps(f64::INFINITY), &number, pair, geo);
                 let n = p.n_real;
                 Some(apply_hybrid(&mut p.rho[..n], targets))
             }
@@ -333,5 +382,100 @@ impl DensityPlan {
                 Some(0)
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::neighbors::Grid;
+    use crate::engine::particles::Seed;
+
+    /// The Riemann scheme's gas number density ([`MASS_MATCH`]) on a 2D lattice of light
+    /// gas (material 0) holding a 4 x 4 block of a gas 25 times heavier (material 1) and
+    /// beside a liquid strip (material 2), checked against a brute-force kernel sum over
+    /// every particle: a gas particle whose neighbours are all gas of alike mass takes
+    /// `m_i sum_j W_ij` outright; one with a heavy, a light or a liquid neighbour keeps its
+    /// density (no outright target), and so does the liquid.
+    #[test]
+    fn number_density_only_among_gas_of_alike_mass() {
+        let (n, dx, h) = (16usize, 0.01, 0.013);
+        let mat_of = |ix: usize, iy: usize| {
+            if ix < 2 {
+                2u16
+            } else if (7..11).contains(&ix) && (6..10).contains(&iy) {
+                1
+            } else {
+                0
+            }
+        };
+        let mut seeds = Vec::new();
+        for iy in 0..n {
+            for ix in 0..n {
+                let mat = mat_of(ix, iy);
+                let rho = [1.0, 25.0, 1000.0][mat as usize];
+                seeds.push(Seed::<2> {
+                    x: [(ix as f64 + 0.5) * dx, (iy as f64 + 0.5) * dx],
+                    v: [0.0; 2],
+                    m: rho * dx * dx,
+                    // the continuity densities, off the kernel sum, so that a kept one shows
+                    rho: 0.9 * rho,
+                    e: 1.0,
+                    h,
+                    mat,
+                    t_burn: f64::INFINITY,
+                });
+            }
+        }
+        let p = Particles::from_seeds(&seeds, &[]);
+        let mut nl = NeighbourList::default();
+        nl.rebuild(&Grid::build(&p.x, 2.0 * h), &p.x, &p.h, p.n_real);
+        let number = [true, true, false];
+        let cap = [f64::INFINITY, f64::INFINITY, 1000.0];
+        let targets = floor_targets(&p, &nl, &cap, &number, PairKernel::Mean, None);
+        let (mut outright, mut kept) = (0, 0);
+        for i in 0..p.n_real {
+            let near: Vec<usize> = (0..p.n_real)
+                .filter(|&j| {
+                    j != i
+                        && crate::vector::norm2(&crate::vector::sub(&p.x[i], &p.x[j])).sqrt()
+                            < kernel::SUPPORT * h
+                })
+                .collect();
+            let alike = p.mat[i] != 2
+                && near.iter().all(|&j| {
+                    p.mat[j] != 2 && p.m[j] <= MASS_MATCH * p.m[i] && p.m[i] <= MASS_MATCH * p.m[j]
+                });
+            let (target, out) = targets[i];
+            if alike {
+                let sum: f64 = near
+                    .iter()
+                    .map(|&j| {
+                        let r = crate::vector::norm2(&crate::vector::sub(&p.x[i], &p.x[j])).sqrt();
+                        kernel::w::<2>(r, h)
+                    })
+                    .sum::<f64>()
+                    + kernel::w::<2>(0.0, h);
+                let exact = p.m[i] * sum;
+                assert!(
+                    out && (target - exact).abs() < 1e-12 * exact,
+                    "particle {i}: {target} vs {exact}"
+                );
+                outright += 1;
+            } else {
+                assert!(
+                    !out,
+                    "particle {i} (material {}) took an outright density",
+                    p.mat[i]
+                );
+                kept += 1;
+            }
+        }
+        // both kinds occur: the light gas far from the block, the block's own core, and
+        // the particles at the two jumps
+        assert!(
+            outright > 100 && kept > 50,
+            "{outright} outright, {kept} kept"
+        );
     }
 }

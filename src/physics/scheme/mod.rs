@@ -142,7 +142,7 @@ impl SchemeParams {
             return err(
                 "scheme.density",
                 "kind = \"riemann\" takes density = \"continuity\" (integrated, with the \
-                 summation floor) or \"gas_number\" (the gases' number density)"
+                 summation floor) or \"gas_number\" (the number density among gas particles of alike mass)"
                     .into(),
             );
         }
@@ -227,10 +227,8 @@ impl SchemeParams {
     /// [`SchemeParams::density`] and [`SchemeParams::reinit_every`] for the time loop.
     pub fn density_plan(&self, step: u64) -> DensityPlan {
         if self.kind == SchemeKind::Riemann {
-            return if self.density == DensityMode::GasNumber {
-                DensityPlan::Hybrid { gas_number: true }
-            } else {
-                DensityPlan::Floor
+            return DensityPlan::Floor {
+                gas_number: self.density == DensityMode::GasNumber,
             };
         }
         match self.density {

@@ -79,6 +79,9 @@ pub enum DensityMode {
     /// so that with [`EnergyForm::OwnPressure`] (`De_i/Dt = p_i/rho_i^2 Drho_i/Dt` plus the
     /// viscous heating) total energy is conserved exactly, pair by pair. Needs
     /// `momentum = "mixed"`, `continuity = "mixed"` and `energy = "own_pressure"`.
+    /// With `kind = "riemann"`: the number density only for a gas particle whose
+    /// neighbours are all gas particles of alike mass (within a factor 4, see
+    /// `density::MASS_MATCH`), the Riemann scheme's continuity density elsewhere.
     GasNumber,
 }
 

@@ -44,8 +44,8 @@
 //!
 //! The density is integrated per particle (continuity, with the floor of
 //! [`super::DensityPlan::Floor`]), so a material interface stays sharp; with `density =
-//! "gas_number"` the gases take their number density instead (experimental, measured in
-//! docs/multimaterial.md section 7).
+//! "gas_number"` a gas particle among gas particles of alike mass takes its number density
+//! instead ([`super::density::MASS_MATCH`]; measured in docs/multimaterial.md section 7).
 
 use super::density::number_density_of;
 use super::{pair_grad, GeoFactors, Limiter, Rates, SchemeParams};
