@@ -152,15 +152,17 @@ pub fn hybrid_targets<const D: usize>(
 }
 
 /// A gas particle of the Riemann scheme takes its number density (with `density =
-/// "gas_number"`) only where every neighbour is a gas whose mass lies within this factor
-/// of its own (either way); elsewhere it keeps the continuity density with the floor of
-/// [`floor_targets`]. Among particles of equal mass the number density is the summation
-/// density, eq. (9), which tiles the space; it gives every particle in the kernel the same
-/// volume, so across a jump in mass it misjudges both sides:
+/// "gas_number"`) only where every neighbour is a gas, none is more than this factor
+/// lighter than it, and none is more than this factor heavier while taking less than half
+/// its volume (a denser material at a finer spacing); elsewhere it keeps the continuity
+/// density with the floor of [`floor_targets`]. The number density gives every particle
+/// in the kernel the same volume: among particles of equal mass it is the summation
+/// density, eq. (9), which tiles the space, but across a jump in mass it misjudges:
 /// - a products particle 1000 times heavier than the air around it needs hundreds of air
 ///   volumes; on the number density it got one, and its energy, integrated with the
-///   Riemann rates, drained to zero;
-/// - air at 1 kg/m^3 beside products 25 times heavier (at half its spacing, a static
+///   Riemann rates, drained to zero (the light air beside it keeps the number density:
+///   its volume is the spacing);
+/// - air at 1 kg/m^3 beside products 25 times heavier at half its spacing (a static
 ///   mixture at one pressure) went 22 % above the common pressure;
 /// - a products particle of the contact shield (1.6 times the water's mass) on its number
 ///   density lost 60 % of its energy in 5 us, far more than its expansion's work: a gas
@@ -170,9 +172,10 @@ pub fn hybrid_targets<const D: usize>(
 /// (a quarter of the parent's mass in 2D) sit beside their parents' peers.
 pub const MASS_MATCH: f64 = 4.0;
 
-/// Whether real particle `i` is to take its number density: it and every neighbour are of
-/// materials marked in `number` (the gases), and every neighbour's mass is within
-/// [`MASS_MATCH`] of its own.
+/// Whether real particle `i` is to take its number density (see [`MASS_MATCH`]): it and
+/// every neighbour are of materials marked in `number` (the gases), no neighbour is more
+/// than [`MASS_MATCH`] times lighter, and none is more than [`MASS_MATCH`] times heavier
+/// with less than half of particle `i`'s volume `m/rho`.
 fn mass_matched<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
@@ -180,11 +183,13 @@ fn mass_matched<const D: usize>(
     number: &[bool],
 ) -> bool {
     let marked = |j: usize| number.get(p.mat[j] as usize).copied().unwrap_or(false);
-    let mi = p.m[i];
+    let (mi, vi) = (p.m[i], p.m[i] / p.rho[i]);
     marked(i)
         && nl.of(i).iter().all(|&j| {
             let j = j as usize;
-            marked(j) && mi <= MASS_MATCH * p.m[j] && p.m[j] <= MASS_MATCH * mi
+            let (mj, vj) = (p.m[j], p.m[j] / p.rho[j]);
+            let heavy_and_fine = mj > MASS_MATCH * mi && 2.0 * vj < vi;
+            marked(j) && mi <= MASS_MATCH * mj && !heavy_and_fine
         })
 }
 
@@ -197,8 +202,11 @@ fn mass_matched<const D: usize>(
 /// material, can be far below the particle's own spacing, so that the self term inflates
 /// it: on the water-air tube the water particle at the contact was lifted from 806 to
 /// 839 kg/m^3 and the first air particles to 2-3 times the contact pressure).
-/// A gas particle of a material marked in `number` whose neighbours match its mass
-/// ([`MASS_MATCH`]) takes its number density outright instead, `(rho, true)`.
+/// With `number` (the Riemann scheme's `gas_number`): a gas particle whose neighbours
+/// match it ([`MASS_MATCH`]) takes its number density outright, `(rho, true)`; any other
+/// gas particle gets the floor also at an interface (a coarse, heavy products particle
+/// among air otherwise expanded beyond its share of the chamber: 10 % of the 50 x 50
+/// chamber's volume too much with `charge_refine = 8`, the gas under-pressed by 20 %).
 pub fn floor_targets<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
@@ -219,7 +227,8 @@ pub fn floor_targets<const D: usize>(
                 return (number_density_of(p, nl, i, mode) / g, true);
             }
             let mi = p.mat[i];
-            if nl.of(i).iter().any(|&j| p.mat[j as usize] != mi) {
+            let gas = number.get(mi as usize).copied().unwrap_or(false);
+            if !gas && nl.of(i).iter().any(|&j| p.mat[j as usize] != mi) {
                 return (0.0, false);
             }
             let sum = same_material_sums(p, nl, i, mode).0 / g;
@@ -392,18 +401,20 @@ mod tests {
     use crate::engine::particles::Seed;
 
     /// The Riemann scheme's gas number density ([`MASS_MATCH`]) on a 2D lattice of light
-    /// gas (material 0) holding a 4 x 4 block of a gas 25 times heavier (material 1) and
-    /// beside a liquid strip (material 2), checked against a brute-force kernel sum over
-    /// every particle: a gas particle whose neighbours are all gas of alike mass takes
-    /// `m_i sum_j W_ij` outright; one with a heavy, a light or a liquid neighbour keeps its
-    /// density (no outright target), and so does the liquid.
+    /// gas (material 0) holding two 4 x 4 blocks of a gas 25 times heavier (material 1),
+    /// one of the light gas's volume and one of a quarter of it (a denser gas), beside a
+    /// liquid strip (material 2), checked against a brute-force kernel sum over every
+    /// particle: a gas particle with only gas neighbours, none much lighter and none much
+    /// heavier and finer, takes `m_i sum_j W_ij` outright; the others keep their density
+    /// (no outright target), and so does the liquid. The light gas beside the first block
+    /// takes the number density, beside the second it does not.
     #[test]
     fn number_density_only_among_gas_of_alike_mass() {
         let (n, dx, h) = (16usize, 0.01, 0.013);
         let mat_of = |ix: usize, iy: usize| {
             if ix < 2 {
                 2u16
-            } else if (7..11).contains(&ix) && (6..10).contains(&iy) {
+            } else if (7..11).contains(&ix) && ((2..6).contains(&iy) || (10..14).contains(&iy)) {
                 1
             } else {
                 0
@@ -414,12 +425,14 @@ mod tests {
             for ix in 0..n {
                 let mat = mat_of(ix, iy);
                 let rho = [1.0, 25.0, 1000.0][mat as usize];
+                // the second block's continuity density four times its lattice density
+                let fine = if mat == 1 && iy >= 10 { 4.0 } else { 1.0 };
                 seeds.push(Seed::<2> {
                     x: [(ix as f64 + 0.5) * dx, (iy as f64 + 0.5) * dx],
                     v: [0.0; 2],
                     m: rho * dx * dx,
                     // the continuity densities, off the kernel sum, so that a kept one shows
-                    rho: 0.9 * rho,
+                    rho: 0.9 * fine * rho,
                     e: 1.0,
                     h,
                     mat,
@@ -442,9 +455,11 @@ mod tests {
                             < kernel::SUPPORT * h
                 })
                 .collect();
+            let vol = |k: usize| p.m[k] / p.rho[k];
             let alike = p.mat[i] != 2
                 && near.iter().all(|&j| {
-                    p.mat[j] != 2 && p.m[j] <= MASS_MATCH * p.m[i] && p.m[i] <= MASS_MATCH * p.m[j]
+                    let heavy_fine = p.m[j] > MASS_MATCH * p.m[i] && 2.0 * vol(j) < vol(i);
+                    p.mat[j] != 2 && p.m[i] <= MASS_MATCH * p.m[j] && !heavy_fine
                 });
             let (target, out) = targets[i];
             if alike {
@@ -471,11 +486,17 @@ mod tests {
                 kept += 1;
             }
         }
-        // both kinds occur: the light gas far from the block, the block's own core, and
-        // the particles at the two jumps
+        // both kinds occur: the light gas far from the blocks, the blocks' own cores, and
+        // the particles at the jumps
         assert!(
             outright > 100 && kept > 50,
             "{outright} outright, {kept} kept"
+        );
+        // the light gas just outside each block (x = 6.5 dx, y = 3.5 dx and 11.5 dx)
+        let at = |ix: usize, iy: usize| targets[iy * n + ix].1;
+        assert!(
+            at(6, 3) && !at(6, 11),
+            "beside the coarse block, beside the fine one"
         );
     }
 }
