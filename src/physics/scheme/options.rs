@@ -80,8 +80,9 @@ pub enum DensityMode {
     /// viscous heating) total energy is conserved exactly, pair by pair. Needs
     /// `momentum = "mixed"`, `continuity = "mixed"` and `energy = "own_pressure"`.
     /// With `kind = "riemann"`: the number density only for a gas particle whose
-    /// neighbours are all gas particles of alike mass (within a factor 4, see
-    /// `density::MASS_MATCH`), the Riemann scheme's continuity density elsewhere.
+    /// neighbours are all gases, none 4 times lighter and none 4 times heavier at less than
+    /// half its volume (`density::MASS_MATCH`); the Riemann scheme's continuity density with
+    /// its summation floor elsewhere.
     GasNumber,
 }
 
