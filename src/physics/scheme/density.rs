@@ -204,9 +204,9 @@ fn mass_matched<const D: usize>(
 /// 839 kg/m^3 and the first air particles to 2-3 times the contact pressure).
 /// With `number` (the Riemann scheme's `gas_number`): a gas particle whose neighbours
 /// match it ([`MASS_MATCH`]) takes its number density outright, `(rho, true)`; any other
-/// gas particle gets the floor also at an interface (a coarse, heavy products particle
-/// among air otherwise expanded beyond its share of the chamber: 10 % of the 50 x 50
-/// chamber's volume too much with `charge_refine = 8`, the gas under-pressed by 20 %).
+/// gas particle gets the floor also at an interface (without it the products of the
+/// 50 x 50 chamber with `chamber.charge_refine = 8` over-expanded: the particle volumes
+/// summed to 0.407 m^2 at 2 ms for the quarter chamber's 0.25, against 0.274 with it).
 pub fn floor_targets<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
