@@ -172,25 +172,25 @@ pub fn hybrid_targets<const D: usize>(
 /// (a quarter of the parent's mass in 2D) sit beside their parents' peers.
 pub const MASS_MATCH: f64 = 4.0;
 
-/// Whether real particle `i` is to take its number density (see [`MASS_MATCH`]): it and
-/// every neighbour are of materials marked in `number` (the gases), no neighbour is more
-/// than [`MASS_MATCH`] times lighter, and none is more than [`MASS_MATCH`] times heavier
-/// with less than half of particle `i`'s volume `m/rho`.
+/// Whether real particle `i` (of a material marked in `number`, a gas) is to take its
+/// number density (see [`MASS_MATCH`]): every neighbour is of a marked material, none is
+/// more than [`MASS_MATCH`] times lighter, and none is more than [`MASS_MATCH`] times
+/// heavier with less than half of particle `i`'s volume `m/rho`.
 fn mass_matched<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     i: usize,
     number: &[bool],
 ) -> bool {
-    let marked = |j: usize| number.get(p.mat[j] as usize).copied().unwrap_or(false);
     let (mi, vi) = (p.m[i], p.m[i] / p.rho[i]);
-    marked(i)
-        && nl.of(i).iter().all(|&j| {
-            let j = j as usize;
-            let (mj, vj) = (p.m[j], p.m[j] / p.rho[j]);
-            let heavy_and_fine = mj > MASS_MATCH * mi && 2.0 * vj < vi;
-            marked(j) && mi <= MASS_MATCH * mj && !heavy_and_fine
-        })
+    nl.of(i).iter().all(|&j| {
+        let j = j as usize;
+        let mj = p.m[j];
+        let heavy_and_fine = mj > MASS_MATCH * mi && 2.0 * mj / p.rho[j] < vi;
+        number.get(p.mat[j] as usize).copied().unwrap_or(false)
+            && mi <= MASS_MATCH * mj
+            && !heavy_and_fine
+    })
 }
 
 /// The floor of [`DensityPlan::Floor`] for every real particle: where all of its
@@ -223,11 +223,11 @@ pub fn floor_targets<const D: usize>(
                 return (0.0, false);
             }
             let g = geo.map_or(1.0, |g| g[i]);
-            if mass_matched(p, nl, i, number) {
-                return (number_density_of(p, nl, i, mode) / g, true);
-            }
             let mi = p.mat[i];
             let gas = number.get(mi as usize).copied().unwrap_or(false);
+            if gas && mass_matched(p, nl, i, number) {
+                return (number_density_of(p, nl, i, mode) / g, true);
+            }
             if !gas && nl.of(i).iter().any(|&j| p.mat[j as usize] != mi) {
                 return (0.0, false);
             }
@@ -286,6 +286,12 @@ pub struct DensityMaterials<'a> {
 }
 
 impl DensityMaterials<'_> {
+    /// The materials that take their number density: the gases where `gas_number`, else
+    /// none.
+    fn number(&self, gas_number: bool) -> Vec<bool> {
+        self.gas.iter().map(|&g| gas_number && g).collect()
+    }
+
     /// The cap of each material's density floor: its reference density for a liquid or a
     /// solid (infinite when unknown), `gas_cap` for a gas.
     fn caps(&self, gas_cap: f64) -> Vec<f64> {
@@ -371,13 +377,13 @@ impl DensityPlan {
         match self {
             DensityPlan::Continuity => None,
             DensityPlan::Floor { gas_number } => {
-                let number: Vec<bool> = mats.gas.iter().map(|&g| gas_number && g).collect();
+                let number = mats.number(gas_number);
                 *targets = floor_targets(p, nl, &mats.caps(f64::INFINITY), &number, pair, geo);
                 let n = p.n_real;
                 Some(apply_hybrid(&mut p.rho[..n], targets))
             }
             DensityPlan::Hybrid { gas_number } => {
-                let number: Vec<bool> = mats.gas.iter().map(|&g| gas_number && g).collect();
+                let number = mats.number(gas_number);
                 *targets = hybrid_targets(p, nl, &mats.caps(f64::NAN), &number, pair, geo);
                 let n = p.n_real;
                 Some(apply_hybrid(&mut p.rho[..n], targets))
