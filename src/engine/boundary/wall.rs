@@ -32,8 +32,11 @@ pub fn wall_repulsion(r: f64, r0: f64, d_coef: f64) -> f64 {
 /// lets the first layer compress to a third of its initial spacing from the wall), the
 /// same for every particle (with each particle's own `h(0)/6`, finely resolved products
 /// particles got a range 8 times shorter and a stiffness 8 times higher, and the chamber
-/// gained 5 % of its energy in kicks at the wall), and `D` the square of the largest
-/// detonation velocity (else of the largest initial sound speed, at least 1 m/s). The step
+/// gained 5 % of its energy in kicks at the wall), and `D` a constant of each material: the
+/// square of its detonation velocity for an explosive, else of the largest initial sound
+/// speed of its particles (at least 1 m/s). (With one `D`, `D_CJ^2`, for every particle,
+/// the dense air pressed against a chamber's walls sat inside the range and held the
+/// step at `r0/sqrt(8 D)`, 1.1e-7 s, for 91 % of the steps of a 50 x 50 run; docs/boundaries.md.) The step
 /// resolves the force ("wall repulsion" in the step limiter): no approaching particle
 /// moves more than a fraction xi of its distance to the repulsion's onset in one step,
 /// and within the repulsion the step is at most `1/omega = r0/sqrt(8 D)` (half the
@@ -43,10 +46,10 @@ pub fn wall_repulsion(r: f64, r0: f64, d_coef: f64) -> f64 {
 pub struct WallRepulsion {
     /// Smallest stable step of the particles under the wall repulsion, s, and which.
     dt: (f64, usize),
-    /// Constant range `r0` (m) of the wall repulsion (0 until the first application), and
-    /// its `D`, m^2/s^2.
+    /// Constant range `r0` (m) of the wall repulsion (0 until the first application).
     r0: f64,
-    d: f64,
+    /// Per material: its constant `D`, m^2/s^2 (see the type's doc).
+    d_mat: Vec<f64>,
     /// Power of the wall repulsion at the current state, W/m^(3-d).
     power: f64,
     /// Per real particle: its own step limit, s (infinite away from the walls), and its
@@ -60,7 +63,7 @@ impl Default for WallRepulsion {
         WallRepulsion {
             dt: (f64::INFINITY, 0),
             r0: 0.0,
-            d: 0.0,
+            d_mat: Vec::new(),
             power: 0.0,
             dt_of: Vec::new(),
             acc_of: Vec::new(),
@@ -133,17 +136,31 @@ impl WallRepulsion {
                 .fold(f64::INFINITY, f64::min);
             let h0 = if near.is_finite() { near } else { any };
             self.r0 = if h0.is_finite() { h0 / 6.0 } else { 0.0 };
-            let det = materials
+            // per material: D_CJ^2 for an explosive, else its largest initial c^2
+            let nm = p.mat[..p.n_real]
                 .iter()
-                .filter_map(|m| m.explosive.map(|e| e.velocity))
-                .fold(0.0, f64::max);
-            let c0 = p.c[..p.n_real].iter().cloned().fold(1.0, f64::max);
-            self.d = if det > 0.0 { det * det } else { c0 * c0 };
+                .map(|&m| m as usize + 1)
+                .max()
+                .unwrap_or(0);
+            self.d_mat = (0..nm)
+                .map(|k| {
+                    let det = materials
+                        .get(k)
+                        .and_then(|m| m.explosive.map(|e| e.velocity))
+                        .unwrap_or(0.0);
+                    let c = (0..p.n_real)
+                        .filter(|&i| p.mat[i] as usize == k)
+                        .map(|i| p.c[i])
+                        .fold(1.0, f64::max);
+                    det.max(c).powi(2)
+                })
+                .collect();
         }
         let r0 = self.r0;
-        let t_stiff = r0 / (8.0 * self.d).sqrt();
         for pl in planes.iter().filter(|pl| pl.kind.repels()) {
             for i in (0..n).filter(|&i| active(i)) {
+                let d_i = self.d_mat.get(p.mat[i] as usize).copied().unwrap_or(1.0);
+                let t_stiff = r0 / (8.0 * d_i).sqrt();
                 let r = pl.depth(p.x[i][pl.axis]);
                 // speed toward the wall: no step may carry a particle near the wall across
                 // more than a fraction xi of its distance to it, or it lands deep inside the
@@ -157,7 +174,7 @@ impl WallRepulsion {
                     let dt = (xi * (r - r0) / toward).max(t_stiff);
                     self.dt_of[i] = self.dt_of[i].min(dt);
                 }
-                let a = wall_repulsion(r, r0, self.d);
+                let a = wall_repulsion(r, r0, d_i);
                 if a != 0.0 {
                     // and resolve the repulsion itself: its stiffness and the distance
                     let dt = (xi * (r / a).sqrt()).min(t_stiff);
