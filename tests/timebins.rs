@@ -57,7 +57,19 @@ fn sod_with_individual_steps_matches_exact_solution() {
 /// individual steps: the same state after a number of substeps with 1 and 2 threads.
 #[test]
 fn individual_steps_do_not_depend_on_thread_count() {
-    let set = ["chamber.cells=20", "time.levels=8"];
+    // on the paper's scheme with the gas number density (the Riemann scheme of the
+    // chamber cases takes no individual steps)
+    let set = [
+        "chamber.cells=20",
+        "time.levels=8",
+        "scheme.kind=paper",
+        "scheme.continuity=mixed",
+        "scheme.momentum=mixed",
+        "scheme.energy=own_pressure",
+        "chamber.charge_refine=1",
+        "smoothing.volume_floor=true",
+        "refine.split=true",
+    ];
     let a = state_after::<2>("chamber-air", &set, 300, 1);
     let b = state_after::<2>("chamber-air", &set, 300, 2);
     assert!(a == b, "states differ between 1 and 2 threads");

@@ -4,6 +4,7 @@
 
 use crate::engine::particles::Particles;
 use crate::physics::detonation;
+use crate::physics::eos::EquationOfState;
 use crate::physics::material::Material;
 use crate::physics::scheme::{Rates, SchemeParams};
 use crate::vector::norm2;
@@ -79,6 +80,15 @@ pub fn stable_dt_limiter<const D: usize>(
     best
 }
 
+/// The largest relative density change per step of a particle of a liquid or solid (a
+/// material whose EOS is not a gas), whatever the Courant number. The explicit pressure
+/// work `p/rho^2 Drho` is exact only while `p` changes little within a step, and a stiff
+/// EOS turns a small density change into a large one in `p` (water: 1 % is about 20
+/// MPa). Measured on the 50 x 50 chamber with a contact shield of 0.8 to 0.6 ms (Riemann
+/// scheme, Courant 0.3): energy drift +2.6 % with the Courant number's 30 % for every
+/// material, +0.05 % with 2 % for the water (docs/equations.md section 7).
+pub const LIQUID_DENSITY_CHANGE: f64 = 0.02;
+
 /// The stable step of real particle `i` by the criteria of [`stable_dt_limiter`] other
 /// than the wall's and `dt_max`, with the criterion that set it (infinite, "none", for a
 /// particle that nothing limits).
@@ -114,11 +124,14 @@ pub fn particle_dt<const D: usize>(
     // the density may change by at most a fraction xi per step (the paper's
     // continuity form can differ from rho div v near large density contrasts)
     if r.drho != 0.0 {
-        let f = if stepping.density_change > 0.0 {
+        let mut f = if stepping.density_change > 0.0 {
             stepping.density_change
         } else {
             xi
         };
+        if !materials[p.mat[i] as usize].eos.is_gas() {
+            f = f.min(LIQUID_DENSITY_CHANGE);
+        }
         take(f * p.rho[i] / r.drho.abs(), "density change");
     }
     let acc = norm2(&r.dv).sqrt();

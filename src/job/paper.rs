@@ -639,11 +639,12 @@ fn air_discussion(md: &mut String, p_air: f64, air: &Summary) {
          {where_} the energy bracket {:.1}-{:.1} bar (with the kinetic energy gone, \
          p A = 0.3 E_products + 0.4 E_air for L = 0.5 m). The paper's 48.3 bar is below it \
          too; it fits L = 0.525-0.61 m. With the paper's layout a products particle is \
-         about 1330 times heavier than the air particles of the same cell size. The \
-         built-in scheme (gas number density, with the products particles split as they \
-         expand; README) lets the products fill their share of the chamber. With the earlier \
-         hybrid scheme (`--set scheme.density=hybrid`) a few heavy products particles stayed \
-         at hundreds of kg/m^3 and GPa pressures, and the gauges read below the bracket. \
+         about 1330 times heavier than the air particles of the same cell size; the \
+         built-in chamber cases place 8 x 8 products particles in each charge cell (about \
+         26 times the air's mass) and run the default Riemann scheme with the gas number \
+         density among gas particles of alike mass (README), which lets the products fill \
+         their share of the chamber. On the paper's layout no density rule does \
+         (docs/multimaterial.md section 7). \
          The volume-averaged gas pressure is {:.1} bar; kinetic energy left: {:.1e} of the \
          total.",
         p_air / 1e5,

@@ -498,6 +498,33 @@ mod tests {
     }
 
     #[test]
+    fn riemann_scheme_refuses_the_paper_schemes_options() {
+        let s = CaseSource::resolve("chamber-air").unwrap();
+        assert!(s.parse(&[]).is_ok());
+        for (key, value) in [
+            ("continuity", "volume"),
+            ("momentum", "symmetric"),
+            ("energy", "own_pressure"),
+            ("alpha", "0.5"),
+            ("conductivity", "1"),
+            ("reinit_every", "10"),
+        ] {
+            let e = s.parse(&[format!("scheme.{key}={value}")]).unwrap_err();
+            assert_eq!(e.key, format!("scheme.{key}"), "{e}");
+            assert!(e.message.contains("paper"), "{e}");
+        }
+        // the paper's scheme takes them
+        let paper = |o: &str| {
+            s.parse(&[
+                "scheme.kind=paper".into(),
+                "scheme.density=continuity".into(),
+                o.into(),
+            ])
+        };
+        assert!(paper("scheme.alpha=0.5").is_ok());
+    }
+
+    #[test]
     fn perturbation_amplitude_is_checked() {
         let s = CaseSource::resolve("sod").unwrap();
         assert!(s.parse(&["particles.perturbation=1e-12".into()]).is_ok());
@@ -511,22 +538,27 @@ mod tests {
 
     #[test]
     fn gas_number_density_needs_its_partner_forms() {
+        // on the paper's scheme (the Riemann scheme has no such forms)
         let s = CaseSource::resolve("chamber-air").unwrap();
-        assert!(s.parse(&["scheme.density=gas_number".into()]).is_ok());
-        let e = s
-            .parse(&[
-                "scheme.density=gas_number".into(),
-                "scheme.momentum=paper".into(),
-            ])
-            .unwrap_err();
-        assert_eq!(e.key, "scheme.momentum", "{e}");
-        let e = s
-            .parse(&[
-                "scheme.density=gas_number".into(),
-                "scheme.energy=paper".into(),
-            ])
-            .unwrap_err();
-        assert_eq!(e.key, "scheme.energy", "{e}");
+        let with = |drop: &str| {
+            let o: Vec<String> = [
+                "scheme.kind=paper",
+                "scheme.density=gas_number",
+                "scheme.continuity=mixed",
+                "scheme.momentum=mixed",
+                "scheme.energy=own_pressure",
+            ]
+            .iter()
+            .filter(|x| drop.is_empty() || !x.starts_with(drop))
+            .map(|x| x.to_string())
+            .collect();
+            s.parse(&o)
+        };
+        assert!(with("").is_ok());
+        for key in ["scheme.momentum", "scheme.continuity", "scheme.energy"] {
+            let e = with(key).unwrap_err();
+            assert_eq!(e.key, key, "{e}");
+        }
     }
 
     #[test]

@@ -133,6 +133,32 @@ impl SchemeParams {
                 "expected a finite number >= 0".into(),
             );
         }
+        if self.kind == SchemeKind::Riemann {
+            // the options of the paper's scheme alone: set with the Riemann scheme they
+            // would be ignored, so they are refused
+            let d = SchemeParams::default();
+            for (key, unchanged) in [
+                ("scheme.continuity", self.continuity == d.continuity),
+                ("scheme.momentum", self.momentum == d.momentum),
+                ("scheme.energy", self.energy == d.energy),
+                ("scheme.alpha", self.alpha == d.alpha),
+                ("scheme.beta", self.beta == d.beta),
+                ("scheme.eta", self.eta == d.eta),
+                ("scheme.conductivity", self.conductivity == d.conductivity),
+                ("scheme.reinit_every", self.reinit_every == d.reinit_every),
+            ] {
+                if !unchanged {
+                    return err(
+                        key,
+                        format!(
+                            "{key} belongs to the paper's scheme (kind = \"paper\"); the \
+                             Riemann scheme takes limiter, shock_slope, interface_repulsion, \
+                             density, pair_kernel and unburnt"
+                        ),
+                    );
+                }
+            }
+        }
         if self.kind == SchemeKind::Riemann
             && !matches!(
                 self.density,

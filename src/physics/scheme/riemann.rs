@@ -300,8 +300,9 @@ fn pressure<const D: usize>(p: &Particles<D>, prm: &SchemeParams, k: usize) -> f
 /// the lower index, and its terms go to both; a pair with a ghost or a fixed particle goes
 /// to the real one only. The accumulation runs in index order on one thread, so the sums
 /// are the same for any thread count (the gradients and weight densities before it run in
-/// parallel). Measured on the 50 x 50 chamber: the rates 1.8 times faster than with
-/// every pair evaluated from both sides in parallel on one thread.
+/// parallel). Measured on the 50 x 50 chamber without water (refined charge, to its
+/// settled state, one thread): the rates took 47 s against 138 s with every pair
+/// evaluated from both sides.
 pub fn compute_rates<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,

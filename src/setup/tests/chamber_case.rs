@@ -18,10 +18,30 @@ fn index(b: &Built<2>, name: &str) -> usize {
 #[test]
 fn chamber_case_generates_exact_layers() {
     let s = chamber();
-    for w in [0.4, 1.0, 1.8] {
-        let c = s.parse(&[format!("chamber.water={w}")]).unwrap();
+    // products particles of the paper's layout (one per cell) and of the refined charge
+    let mut tnt_cells = 0;
+    for (w, refine) in [(0.4, 1), (1.0, 1), (1.8, 1), (1.0, 8)] {
+        let c = s
+            .parse(&[
+                format!("chamber.water={w}"),
+                format!("chamber.charge_refine={refine}"),
+            ])
+            .unwrap();
         let b = s.build::<2>(&c).unwrap();
-        assert_eq!(b.sim.particles.n_real, 100 * 100);
+        let tnt = index(&b, "tnt") as u16;
+        let n_tnt = b.sim.particles.mat[..b.sim.particles.n_real]
+            .iter()
+            .filter(|&&m| m == tnt)
+            .count();
+        if refine == 1 {
+            // one particle per cell of the 100 x 100 grid
+            assert_eq!(b.sim.particles.n_real, 100 * 100);
+            tnt_cells = n_tnt;
+        } else {
+            // the charge's cells replaced by a grid `refine` times finer per axis
+            assert!(n_tnt >= refine * refine * tnt_cells / 2, "{n_tnt}");
+            assert_eq!(b.sim.particles.n_real, 100 * 100 - tnt_cells + n_tnt);
+        }
         let m = b.sim.mass_by_material();
         let names: Vec<&str> = b.sim.materials.iter().map(|m| m.name.as_str()).collect();
         let mass = |n: &str| m[names.iter().position(|&x| x == n).unwrap()];
