@@ -6,7 +6,7 @@ use crate::engine::particles::Particles;
 use crate::physics::detonation;
 use crate::physics::eos::EquationOfState;
 use crate::physics::material::Material;
-use crate::physics::scheme::{Rates, SchemeParams};
+use crate::physics::scheme::{Rates, SchemeKind, SchemeParams};
 use crate::vector::norm2;
 use serde::{Deserialize, Serialize};
 
@@ -86,7 +86,10 @@ pub fn stable_dt_limiter<const D: usize>(
 /// EOS turns a small density change into a large one in `p` (water: 1 % is about 20
 /// MPa). Measured on the 50 x 50 chamber with a contact shield of 0.8 to 0.6 ms (Riemann
 /// scheme, Courant 0.3): energy drift +2.6 % with the Courant number's 30 % for every
-/// material, +0.05 % with 2 % for the water (docs/equations.md section 7).
+/// material, +0.05 % with 2 % for the water (docs/equations.md section 7). Applied with the
+/// Riemann scheme only, where it was measured: on the paper's scheme it changed the
+/// trajectory of the marginal `undex-sphere` case, whose water at the bubble wall then ran
+/// away at 4.49 ms.
 pub const LIQUID_DENSITY_CHANGE: f64 = 0.02;
 
 /// The stable step of real particle `i` by the criteria of [`stable_dt_limiter`] other
@@ -129,7 +132,7 @@ pub fn particle_dt<const D: usize>(
         } else {
             xi
         };
-        if !materials[p.mat[i] as usize].eos.is_gas() {
+        if scheme.kind == SchemeKind::Riemann && !materials[p.mat[i] as usize].eos.is_gas() {
             f = f.min(LIQUID_DENSITY_CHANGE);
         }
         take(f * p.rho[i] / r.drho.abs(), "density change");
