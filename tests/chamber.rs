@@ -59,7 +59,7 @@ fn arrival(s: &Summary, k: usize) -> f64 {
 }
 
 #[test]
-#[ignore = "long verification suite, run by .ci/run (three 50 x 50 chamber runs, about 10 minutes)"]
+#[ignore = "long verification suite, run by .ci/run (three 40 x 40 chamber runs; with the next test 87 s on 2026-12-15)"]
 fn water_mitigates_the_blast_in_the_chamber() {
     let (air, water) = runs();
     // the measurements first, so that a failing run still shows them
@@ -319,7 +319,7 @@ fn gauge_peaks_do_not_depend_on_1e_12_perturbations() {
 /// a run that settles stops there, and runs stopped at different times moved by 2.5 %
 /// (previous scheme).
 #[test]
-#[ignore = "long verification suite, run by .ci/run (four 24 x 24 chamber runs to 5 ms, about 3 minutes)"]
+#[ignore = "long verification suite, run by .ci/run (four 24 x 24 chamber runs to 5 ms)"]
 fn gas_pressure_does_not_depend_on_1e_12_perturbations() {
     // every run to 5 ms: a run that settles stops there, and the runs would be compared at
     // different times

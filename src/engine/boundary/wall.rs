@@ -36,7 +36,8 @@ pub fn wall_repulsion(r: f64, r0: f64, d_coef: f64) -> f64 {
 /// square of its detonation velocity for an explosive, else of the largest initial sound
 /// speed of its particles (at least 1 m/s). (With one `D`, `D_CJ^2`, for every particle,
 /// the dense air pressed against a chamber's walls sat inside the range and held the
-/// step at `r0/sqrt(8 D)`, 1.1e-7 s, for 91 % of the steps of a 50 x 50 run; docs/boundaries.md.) The step
+/// step at `r0/sqrt(8 D)`, 1.1e-7 s, for 91 % of the steps of a 50 x 50 run;
+/// docs/boundaries.md.) The step
 /// resolves the force ("wall repulsion" in the step limiter): no approaching particle
 /// moves more than a fraction xi of its distance to the repulsion's onset in one step,
 /// and within the repulsion the step is at most `1/omega = r0/sqrt(8 D)` (half the
@@ -159,9 +160,12 @@ impl WallRepulsion {
         let r0 = self.r0;
         for pl in planes.iter().filter(|pl| pl.kind.repels()) {
             for i in (0..n).filter(|&i| active(i)) {
+                let r = pl.depth(p.x[i][pl.axis]);
+                if r >= 2.0 * p.h[i].max(r0) {
+                    continue; // neither approaching nor inside the range
+                }
                 let d_i = self.d_mat.get(p.mat[i] as usize).copied().unwrap_or(1.0);
                 let t_stiff = r0 / (8.0 * d_i).sqrt();
-                let r = pl.depth(p.x[i][pl.axis]);
                 // speed toward the wall: no step may carry a particle near the wall across
                 // more than a fraction xi of its distance to it, or it lands deep inside the
                 // stiff (r^-13) repulsion and is thrown back with energy it never had
@@ -170,7 +174,7 @@ impl WallRepulsion {
                 } else {
                     -p.v[i][pl.axis]
                 };
-                if r < 2.0 * p.h[i].max(r0) && toward > 0.0 {
+                if toward > 0.0 {
                     let dt = (xi * (r - r0) / toward).max(t_stiff);
                     self.dt_of[i] = self.dt_of[i].min(dt);
                 }
