@@ -283,27 +283,29 @@ const PREVIOUS_SCHEME: [&str; 12] = [
 
 /// Robust answers: perturbing the initial positions at the 1e-12 relative level moves no
 /// gauge peak by 2 % or more and no arrival by 5 % or more (contact shield 1.0, 30 x 30,
-/// the incident shocks to 0.3 ms), with the previous chamber scheme ([`PREVIOUS_SCHEME`];
-/// measured: the same to 7 digits). The default scheme with its refined charge does not meet this
-/// yet: measured on 2026-12-15 at 30 x 30, one seed moved the peaks at B, C and D by +3.0,
-/// +5.9 and -3.2 % (docs/multimaterial.md section 7).
+/// the incident shocks to 0.3 ms), on the default scheme and on the previous chamber
+/// scheme ([`PREVIOUS_SCHEME`]). Measured on 2026-12-15: both the same to 7 digits. The
+/// default moved the peaks by up to 5.9 % before its corrected gradients were regularised
+/// (`riemann::GRADIENT_REGULARISATION`, docs/multimaterial.md section 7).
 #[test]
 fn gauge_peaks_do_not_depend_on_1e_12_perturbations() {
-    let s = perturbed_runs("chamber-contact", 30, Some(3e-4), &PREVIOUS_SCHEME);
-    let base = &s[0];
-    for (k, r) in s.iter().enumerate().skip(1) {
-        for g in 0..base.gauges.len() {
-            let (p0, p) = (peak(base, g), peak(r, g));
-            let (t0, t) = (arrival(base, g), arrival(r, g));
-            println!("seed {k} gauge {g}: peak {p:e} ({p0:e}), arrival {t:e} ({t0:e})");
-            assert!(
-                (p / p0 - 1.0).abs() < 0.02,
-                "seed {k} gauge {g}: peak {p} vs {p0}"
-            );
-            assert!(
-                (t / t0 - 1.0).abs() < 0.05,
-                "seed {k} gauge {g}: arrival {t} vs {t0}"
-            );
+    for (name, set) in [("default", &[][..]), ("previous", &PREVIOUS_SCHEME[..])] {
+        let s = perturbed_runs("chamber-contact", 30, Some(3e-4), set);
+        let base = &s[0];
+        for (k, r) in s.iter().enumerate().skip(1) {
+            for g in 0..base.gauges.len() {
+                let (p0, p) = (peak(base, g), peak(r, g));
+                let (t0, t) = (arrival(base, g), arrival(r, g));
+                println!("{name}: seed {k} gauge {g}: peak {p:e} ({p0:e}), arrival {t:e} ({t0:e})");
+                assert!(
+                    (p / p0 - 1.0).abs() < 0.02,
+                    "{name}: seed {k} gauge {g}: peak {p} vs {p0}"
+                );
+                assert!(
+                    (t / t0 - 1.0).abs() < 0.05,
+                    "{name}: seed {k} gauge {g}: arrival {t} vs {t0}"
+                );
+            }
         }
     }
 }

@@ -1,4 +1,5 @@
-//! Individual time steps (`time.levels`, src/engine/timebins.rs) against independent
+//! Individual time steps (`time.levels`, src/engine/timebins.rs; the paper's scheme only,
+//! `scheme.kind = "paper"`: the default Riemann scheme takes none) against independent
 //! expectations: with every particle in one bin they are the global leapfrog, bit for bit;
 //! with a spread of steps the Sod tube still matches the exact Riemann solution and
 //! conserves energy, particles do sleep, and the results do not depend on the thread
@@ -14,10 +15,18 @@ use common::{run_case, sod, state_after};
 /// cycle is one kick-drift-kick step of `dt_max`, the global leapfrog's, to the last bit.
 #[test]
 fn one_bin_is_the_global_leapfrog() {
-    let global = run_case::<1>("sod", &["time.dt_max=5e-5", "time.end=0.05"]);
+    let global = run_case::<1>(
+        "sod",
+        &["scheme.kind=paper", "time.dt_max=5e-5", "time.end=0.05"],
+    );
     let binned = run_case::<1>(
         "sod",
-        &["time.dt_max=5e-5", "time.end=0.05", "time.levels=6"],
+        &[
+            "scheme.kind=paper",
+            "time.dt_max=5e-5",
+            "time.end=0.05",
+            "time.levels=6",
+        ],
     );
     let (a, b) = (&global.sim.particles, &binned.sim.particles);
     assert_eq!(global.sim.step, binned.sim.step);
@@ -32,7 +41,7 @@ fn one_bin_is_the_global_leapfrog() {
 /// substeps.
 #[test]
 fn sod_with_individual_steps_matches_exact_solution() {
-    let r = run_case::<1>("sod", &["time.levels=6"]);
+    let r = run_case::<1>("sod", &["scheme.kind=paper", "time.levels=6"]);
     let (l1, l1u, l1p) =
         verify::riemann_l1(&r.sim.particles, &sod(), 0.5, r.sim.t, [0.05, 0.95]).unwrap();
     let drift = r.summary.energy_drift;
@@ -63,6 +72,7 @@ fn individual_steps_do_not_depend_on_thread_count() {
         "chamber.cells=20",
         "time.levels=8",
         "scheme.kind=paper",
+        "scheme.density=gas_number",
         "scheme.continuity=mixed",
         "scheme.momentum=mixed",
         "scheme.energy=own_pressure",

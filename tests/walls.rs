@@ -50,7 +50,8 @@ fn gas_at_rest_in_a_closed_box_stays_at_rest() {
 
 /// A hot gas slug (1000:1 pressure ratio) bouncing between rigid walls for many transits:
 /// no particle ever leaves the box, the run stays physical and conserves energy. Uses the
-/// chamber scheme (hybrid density, mixed forms, own-pressure energy); with the volume
+/// paper's scheme in the chamber's earlier forms (hybrid density, mixed forms, own-pressure
+/// energy); with the volume
 /// continuity density alone a particle at the far wall runs to zero density at 31 us.
 #[test]
 fn shocked_gas_never_leaves_the_box() {
@@ -59,6 +60,7 @@ fn shocked_gas_never_leaves_the_box() {
     );
     let mut c = src
         .parse(&[
+            "scheme.kind=paper".into(),
             "scheme.density=hybrid".into(),
             "scheme.continuity=mixed".into(),
             "scheme.momentum=mixed".into(),

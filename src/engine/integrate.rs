@@ -435,6 +435,7 @@ impl<const D: usize> Simulation<D> {
             &self.particles,
             &self.neighbours,
             geo.as_ref(),
+            &self.hybrid,
             &mut self.scratch,
             &mut self.rates,
         );

@@ -7,6 +7,7 @@ use super::*;
 use crate::engine::boundary::FaceKind;
 use crate::engine::particles::Seed;
 use crate::physics::material;
+use crate::physics::scheme::SchemeKind;
 
 /// Air at rest: 1 kg/m^3 and 2.5e5 J/kg, i.e. p = 1 bar (ideal gas, eq. (3)).
 fn air_seed<const D: usize>(x: Vector<D>, v: Vector<D>, dx: f64) -> Seed<D> {
@@ -28,10 +29,20 @@ fn air_sim<const D: usize>(
     smoothing: SmoothingMode,
     planes: Vec<Plane>,
 ) -> Simulation<D> {
+    air_sim_with(seeds, smoothing, planes, SchemeParams::default())
+}
+
+/// A simulation of air particles with the given scheme and the default stepping.
+fn air_sim_with<const D: usize>(
+    seeds: &[Seed<D>],
+    smoothing: SmoothingMode,
+    planes: Vec<Plane>,
+    scheme: SchemeParams,
+) -> Simulation<D> {
     Simulation::new(
         Particles::from_seeds(seeds, &[]),
         vec![material::builtin("air").unwrap()],
-        SchemeParams::default(),
+        scheme,
         SmoothingParams {
             mode: smoothing,
             ..Default::default()
@@ -69,36 +80,69 @@ fn box_planes(side: f64) -> Vec<Plane> {
 
 /// A uniform gas at rest in a box of symmetry planes (the mirrors complete every kernel,
 /// so every particle sees the same infinite lattice): after 20 steps the velocities are
-/// round-off and the density and energy unchanged to round-off.
+/// round-off and the density and energy unchanged to round-off, on both schemes. On the
+/// Riemann scheme the gas takes its number density (a kernel sum over the lattice, within
+/// 1e-4 of the nominal 1 kg/m^3 for this kernel), the same for every particle.
 #[test]
 fn uniform_gas_at_rest_stays_at_rest() {
     let (n, dx) = (10, 0.01);
-    let mut sim = air_sim(
-        &lattice_2d(n, dx, [0.0; 2]),
-        SmoothingMode::Fixed,
-        box_planes(n as f64 * dx),
-    );
-    for _ in 0..20 {
-        sim.advance(f64::INFINITY).unwrap();
-    }
-    assert!(sim.t > 0.0 && sim.step == 20);
-    let p = &sim.particles;
-    for i in 0..p.n_real {
-        assert!(p.v[i].iter().all(|v| v.abs() < 1e-9), "{i}: {:?}", p.v[i]);
-        assert!((p.rho[i] - 1.0).abs() < 1e-12, "{i}: rho {}", p.rho[i]);
-        assert!((p.e[i] - 2.5e5).abs() < 1e-12 * 2.5e5, "{i}: e {}", p.e[i]);
-        assert!((p.p[i] - 1e5).abs() < 1e-9 * 1e5, "{i}: p {}", p.p[i]);
+    for kind in [SchemeKind::Paper, SchemeKind::Riemann] {
+        let mut sim = air_sim_with(
+            &lattice_2d(n, dx, [0.0; 2]),
+            SmoothingMode::Fixed,
+            box_planes(n as f64 * dx),
+            SchemeParams {
+                kind,
+                ..Default::default()
+            },
+        );
+        for _ in 0..20 {
+            sim.advance(f64::INFINITY).unwrap();
+        }
+        assert!(sim.t > 0.0 && sim.step == 20);
+        let p = &sim.particles;
+        let rho0 = p.rho[0];
+        let tol = if kind == SchemeKind::Paper {
+            1e-12
+        } else {
+            1e-4
+        };
+        assert!((rho0 - 1.0).abs() < tol, "{kind:?}: rho {rho0}");
+        for i in 0..p.n_real {
+            assert!(
+                p.v[i].iter().all(|v| v.abs() < 1e-9),
+                "{kind:?} {i}: {:?}",
+                p.v[i]
+            );
+            assert!(
+                (p.rho[i] - rho0).abs() < 1e-12,
+                "{kind:?} {i}: rho {}",
+                p.rho[i]
+            );
+            assert!(
+                (p.e[i] - 2.5e5).abs() < 1e-12 * 2.5e5,
+                "{kind:?} {i}: e {}",
+                p.e[i]
+            );
+            let want = 0.4 * rho0 * 2.5e5;
+            assert!(
+                (p.p[i] - want).abs() < 1e-9 * want,
+                "{kind:?} {i}: p {}",
+                p.p[i]
+            );
+        }
     }
 }
 
 /// Two air particles colliding head on in 1D, far from any boundary, through pressure and
 /// artificial viscosity: the total momentum is conserved to round-off (the pair force is
 /// antisymmetric and the leapfrog kicks both with the same step), the total energy to the
-/// leapfrog's second order in the step (halving the Courant number cuts the drift by
-/// about four; the rates themselves conserve it exactly, see the scheme's tests).
+/// leapfrog's second order in the step on the paper's scheme (halving the Courant number
+/// cuts the drift by about four; the rates themselves conserve it exactly, see the
+/// scheme's tests), and a smaller drift at the smaller step on the Riemann scheme.
 #[test]
 fn free_pair_conserves_momentum_and_energy() {
-    let run = |courant: f64| {
+    let run = |courant: f64, kind: SchemeKind| {
         let dx = 0.01;
         let seeds = [
             air_seed([-0.006], [100.0], dx),
@@ -107,7 +151,11 @@ fn free_pair_conserves_momentum_and_energy() {
                 ..air_seed([0.006], [-30.0], dx)
             },
         ];
-        let mut sim = air_sim(&seeds, SmoothingMode::Fixed, Vec::new());
+        let scheme = SchemeParams {
+            kind,
+            ..Default::default()
+        };
+        let mut sim = air_sim_with(&seeds, SmoothingMode::Fixed, Vec::new(), scheme);
         sim.stepping.courant = courant;
         let momentum = |s: &Simulation<1>| -> (f64, f64) {
             let p = &s.particles;
@@ -127,10 +175,17 @@ fn free_pair_conserves_momentum_and_energy() {
         assert!(sim.particles.v[0][0] < 99.0, "{:?}", sim.particles.v);
         (sim.total_energy() - e0).abs() / e0
     };
-    let (coarse, fine) = (run(0.3), run(0.15));
+    let paper = SchemeKind::Paper;
+    let (coarse, fine) = (run(0.3, paper), run(0.15, paper));
     // measured: 8.9e-4 and 2.5e-4 (ratio 3.6)
     assert!(coarse < 2e-3, "energy drift {coarse}");
     assert!(fine < 0.35 * coarse, "second order: {fine} vs {coarse}");
+    // the Riemann scheme: its shock impedance `rho (c + s max(0, du))` has a kink where the
+    // pair starts to approach, so the order is lower (measured: 1.6e-3 and 7.4e-4)
+    let riemann = SchemeKind::Riemann;
+    let (coarse, fine) = (run(0.3, riemann), run(0.15, riemann));
+    assert!(coarse < 3e-3, "Riemann: energy drift {coarse}");
+    assert!(fine < 0.6 * coarse, "Riemann: {fine} vs {coarse}");
 }
 
 /// A pressureless gas (e = 0, so p = 0) moving uniformly: no pair has a relative
@@ -160,9 +215,9 @@ fn uniform_translation_moves_every_particle_by_v_t() {
 }
 
 /// The stable step of a uniform 1D lattice of air at rest between two symmetry planes is
-/// the CFL limit of eq. (19) with `div v = 0`, no viscous `mu` and the default
-/// `alpha = 1`: `xi h / (c + 1.2 alpha c)`, with `c = sqrt(gamma (gamma - 1) e)` computed
-/// here by hand.
+/// the CFL limit of eq. (19) with `div v = 0`, no viscous `mu`: `xi h / (c + 1.2 alpha
+/// c)`, with `c = sqrt(gamma (gamma - 1) e)` computed here by hand, for the paper's scheme
+/// (`alpha = 1`) and the Riemann scheme (no linear term, `alpha = 0`).
 #[test]
 fn cfl_step_of_a_uniform_lattice_is_eq_19_by_hand() {
     let (n, dx) = (40, 0.01);
@@ -177,13 +232,24 @@ fn cfl_step_of_a_uniform_lattice_is_eq_19_by_hand() {
             kind: FaceKind::Symmetry,
         })
         .to_vec();
-    let mut sim = air_sim(&seeds, SmoothingMode::Fixed, planes);
-    sim.evaluate();
-    let c = (1.4f64 * 0.4 * 2.5e5).sqrt();
-    let want = 0.3 * 1.3 * dx / (c + 1.2 * c);
-    let (dt, _, why) = sim.stable_dt_limiter();
-    assert_eq!(why, "CFL (19)");
-    assert!((dt - want).abs() < 1e-12 * want, "{dt} vs {want}");
-    // and the first step takes it
-    assert_eq!(sim.advance(f64::INFINITY).unwrap(), dt);
+    for (kind, alpha) in [(SchemeKind::Paper, 1.0), (SchemeKind::Riemann, 0.0)] {
+        let scheme = SchemeParams {
+            kind,
+            ..Default::default()
+        };
+        let mut sim = air_sim_with(&seeds, SmoothingMode::Fixed, planes.clone(), scheme);
+        sim.evaluate();
+        // the Riemann scheme's number density: the kernel sum of the lattice, not 1
+        let rho = sim.particles.rho[n / 2];
+        let c = (1.4f64 * 0.4 * 2.5e5).sqrt();
+        let want = 0.3 * 1.3 * dx / (c + 1.2 * alpha * c);
+        let (dt, _, why) = sim.stable_dt_limiter();
+        assert_eq!(why, "CFL (19)");
+        assert!(
+            (dt - want).abs() < 1e-12 * want,
+            "{kind:?}: {dt} vs {want} (rho {rho})"
+        );
+        // and the first step takes it
+        assert_eq!(sim.advance(f64::INFINITY).unwrap(), dt);
+    }
 }

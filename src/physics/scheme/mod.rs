@@ -78,7 +78,10 @@ pub struct SchemeParams {
     pub beta: f64,
     /// `varphi = eta h_ij` of eq. (15); paper 0.1.
     pub eta: f64,
-    pub density: DensityMode,
+    /// How the density is obtained; unset: [`SchemeParams::density`]'s default for the
+    /// scheme.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub density: Option<DensityMode>,
     pub continuity: ContinuityForm,
     pub momentum: MomentumForm,
     pub energy: EnergyForm,
@@ -161,7 +164,7 @@ impl SchemeParams {
         }
         if self.kind == SchemeKind::Riemann
             && !matches!(
-                self.density,
+                self.density(),
                 DensityMode::Continuity | DensityMode::GasNumber
             )
         {
@@ -174,8 +177,8 @@ impl SchemeParams {
         }
         if geometry != Geometry::Planar {
             let riemann_number =
-                self.kind == SchemeKind::Riemann && self.density == DensityMode::GasNumber;
-            if self.density != DensityMode::Continuity && !riemann_number {
+                self.kind == SchemeKind::Riemann && self.density() == DensityMode::GasNumber;
+            if self.density() != DensityMode::Continuity && !riemann_number {
                 return err(
                     "scheme.density",
                     "quasi-1D geometry needs the continuity density (the Riemann scheme also takes \"gas_number\")".into(),
@@ -188,7 +191,7 @@ impl SchemeParams {
                 );
             }
         }
-        if self.density == DensityMode::GasNumber && self.kind == SchemeKind::Paper {
+        if self.density() == DensityMode::GasNumber && self.kind == SchemeKind::Paper {
             for (key, ok, want) in [
                 (
                     "scheme.momentum",
@@ -227,14 +230,14 @@ impl SchemeParams {
 impl Default for SchemeParams {
     fn default() -> Self {
         SchemeParams {
-            kind: SchemeKind::Paper,
+            kind: SchemeKind::Riemann,
             limiter: Limiter::VanLeer,
             shock_slope: 1.5,
             interface_repulsion: 0.0,
             alpha: 1.0,
             beta: 1.0,
             eta: 0.1,
-            density: DensityMode::Continuity,
+            density: None,
             continuity: ContinuityForm::Paper,
             momentum: MomentumForm::Paper,
             energy: EnergyForm::Paper,
@@ -248,17 +251,27 @@ impl Default for SchemeParams {
 }
 
 impl SchemeParams {
+    /// The density estimator: the case's `density`, or the scheme's own default: the
+    /// continuity equation (17a) for the paper's scheme, the gas number density
+    /// ([`DensityMode::GasNumber`]) for the Riemann scheme.
+    pub fn density(&self) -> DensityMode {
+        self.density.unwrap_or(match self.kind {
+            SchemeKind::Paper => DensityMode::Continuity,
+            SchemeKind::Riemann => DensityMode::GasNumber,
+        })
+    }
+
     /// How the density is updated at the evaluation of step `step` (the steps taken so
     /// far) and in the closing kick that follows it: the one place that reads
     /// [`SchemeParams::density`] and [`SchemeParams::reinit_every`] for the time loop.
     pub fn density_plan(&self, step: u64) -> DensityPlan {
         if self.kind == SchemeKind::Riemann {
             return DensityPlan::Floor {
-                gas_number: self.density == DensityMode::GasNumber,
+                gas_number: self.density() == DensityMode::GasNumber,
             };
         }
-        match self.density {
-            DensityMode::Summation | DensityMode::Number => DensityPlan::Sum(self.density),
+        match self.density() {
+            DensityMode::Summation | DensityMode::Number => DensityPlan::Sum(self.density()),
             DensityMode::Hybrid => DensityPlan::Hybrid { gas_number: false },
             DensityMode::GasNumber => DensityPlan::Hybrid { gas_number: true },
             DensityMode::Continuity => {
@@ -273,17 +286,22 @@ impl SchemeParams {
 
     /// The rates of eq. (17) of every real particle over its neighbour list (ghosts
     /// built): the scheme's entry point for the time loop (see the module doc).
+    /// `density_targets` are the density plan's targets of this evaluation (`(rho, true)`
+    /// for a particle that took its number density; may be empty).
     pub fn rates<const D: usize>(
         &self,
         p: &Particles<D>,
         nl: &NeighbourList,
         geo: Option<&GeoFactors>,
+        density_targets: &[(f64, bool)],
         scratch: &mut Vec<f64>,
         out: &mut Vec<Rates<D>>,
     ) {
         match self.kind {
             SchemeKind::Paper => rates::compute_rates(p, nl, self, geo, scratch, out),
-            SchemeKind::Riemann => riemann::compute_rates(p, nl, self, geo, scratch, out),
+            SchemeKind::Riemann => {
+                riemann::compute_rates(p, nl, self, geo, density_targets, scratch, out)
+            }
         }
     }
 

@@ -12,10 +12,10 @@ use serde::{Deserialize, Serialize};
 pub enum SchemeKind {
     /// The paper's scheme, section 4: eq. (17) with Monaghan's artificial viscosity,
     /// eqs. (14)-(16), in the forms chosen by the other options.
-    #[default]
     Paper,
-    /// Pairs exchange momentum and energy through the interface state of an acoustic
-    /// Riemann solver with a limited reconstruction (`super::riemann`); continuity density.
+    /// The default: pairs exchange momentum and energy through the interface state of an
+    /// acoustic Riemann solver with a limited reconstruction (`super::riemann`).
+    #[default]
     Riemann,
 }
 

@@ -225,7 +225,7 @@ fn rates_of<const D: usize>(
     let mut sum_num = 0.0; // sum_j v_ij . grad W
     let mut sum_mixed = 0.0; // mass form within the material, volume form across
     let mati = p.mat[i];
-    let gas_number = prm.density == DensityMode::GasNumber;
+    let gas_number = prm.density() == DensityMode::GasNumber;
     let number_i = gas_number && prm.is_gas(mati);
     let mut de = 0.0;
     let mut vrel2: f64 = 0.0;
@@ -328,7 +328,7 @@ fn rates_of<const D: usize>(
     acc.de = de;
     acc.v_rel_max = vrel2.sqrt();
     acc.divv = -sum_vol;
-    acc.drho = match (prm.density, prm.continuity) {
+    acc.drho = match (prm.density(), prm.continuity) {
         // the rate of the number density m_i sum_j W_ij itself (drives h and the step)
         (DensityMode::Number, _) => p.m[i] * sum_num,
         (DensityMode::GasNumber, _) if number_i => p.m[i] * sum_num,

@@ -33,11 +33,16 @@
 //! 1/(rho_i rho_j)` across a material interface (volume weights: a contact of 1000:1
 //! density at one pressure is an equilibrium on a lattice of equal spacing; with `p* =
 //! (p_i + p_j)/2`, `u* = (u_i + u_j)/2` these are the volume continuity and the symmetric
-//! momentum forms) and `S_ij = 1/rho_bar^2`, `rho_bar = (rho_i + rho_j)/2`, within a material
-//! (bounded weights: with volume weights an expanding neighbour's weight grows as its
-//! density falls, and pairs of products particles ran to zero density). The densities in
-//! `S_ij` are bounded below by the kernel's number density (a volume at most
-//! [`VOLUME_BOUND`] times the kernel volume, [`weight_densities`]). Where the
+//! momentum forms), also within a material between two particles that both take their
+//! number density (`density = "gas_number"`: their densities are kernel sums of the
+//! positions and cannot drift from the spacing; measured on `sedov2d`, the shock radius
+//! error went from -3.5 % to -1.8 %, the hot core no longer keeping 21 % of the energy),
+//! and `S_ij = 1/rho_bar^2`, `rho_bar = (rho_i + rho_j)/2`, within a material otherwise
+//! (bounded weights: with volume weights on integrated densities an expanding neighbour's
+//! weight grows as its density falls, and pairs of products particles ran to zero
+//! density). The integrated densities in `S_ij` are bounded below by the kernel's number
+//! density (a volume at most [`VOLUME_BOUND`] times the kernel volume,
+//! [`weight_densities`]). Where the
 //! reconstructed state would take a particle's energy below its isentrope, the pair falls
 //! back towards the first-order state ([`heats_both`]), so that every particle's energy
 //! change is its own pressure's work plus a non-negative heating.
@@ -197,6 +202,9 @@ pub fn gradients<const D: usize>(
                     }
                 }
             }
+            for (k, row) in mm.iter_mut().enumerate() {
+                row[k] += GRADIENT_REGULARISATION;
+            }
             match invert(mm) {
                 Some(inv) => {
                     for row in 0..=D {
@@ -241,6 +249,19 @@ fn mirror_to_ghosts<const D: usize>(p: &Particles<D>, out: &mut [f64]) {
         }
     }
 }
+
+/// The regularisation `lambda` of the corrected gradients, `grad f = (M + lambda I)^-1
+/// sum_j V_j (f_j - f_i) grad_i W_ij` ([`gradients`]; `M` is dimensionless, about `I`
+/// for a full kernel). The moment matrix of a particle with few neighbours of its own
+/// material (spray, a shield one or two particles thick, a products fragment, the air in
+/// a corner) is nearly singular, and its inverse multiplied the particle's gradients, and
+/// the reconstruction's slopes, by up to 1e6; the inverse of `M + lambda I` is bounded by
+/// `1/lambda` and changes continuously with the particles (before, a matrix below `1e-6`
+/// of its scale switched the gradients to zero). Measured on the contact shield 1.0 at
+/// 30 x 30 to 0.3 ms with three 1e-12 perturbations of the initial positions: without
+/// it the gauge peaks moved by up to 5.9 %, with 0.1 by less than 1e-5 (printed to 0.001
+/// %); a full kernel's gradients are 10 % smaller (docs/multimaterial.md section 7).
+pub const GRADIENT_REGULARISATION: f64 = 0.1;
 
 /// Inverse of a small symmetric positive matrix by Gauss-Jordan elimination with partial
 /// pivoting; `None` when it is (nearly) singular (a particle with too few neighbours of
@@ -308,12 +329,13 @@ pub fn compute_rates<const D: usize>(
     nl: &NeighbourList,
     prm: &SchemeParams,
     geo: Option<&GeoFactors>,
+    number: &[(f64, bool)],
     scratch: &mut Vec<f64>,
     out: &mut Vec<Rates<D>>,
 ) {
     gradients(p, nl, prm, geo, scratch);
     let mut rho_w = Vec::new();
-    weight_densities(p, nl, prm, geo, &mut rho_w);
+    weight_densities(p, nl, prm, geo, number, &mut rho_w);
     let grads: &[f64] = scratch;
     let n = p.n_real;
     let mut sums = vec![Sums::<D>::default(); n];
@@ -365,23 +387,39 @@ fn weight_densities<const D: usize>(
     nl: &NeighbourList,
     prm: &SchemeParams,
     geo: Option<&GeoFactors>,
-    out: &mut Vec<f64>,
+    number: &[(f64, bool)],
+    out: &mut Vec<Weight>,
 ) {
     out.clear();
-    out.extend((0..p.len()).map(|k| p.rho[k] * geo.map_or(1.0, |f| f.g[k])));
+    out.extend((0..p.len()).map(|k| Weight {
+        rho: p.rho[k] * geo.map_or(1.0, |f| f.g[k]),
+        number: k < p.n_real && number.get(k).is_some_and(|t| t.1),
+    }));
     out[..p.n_real]
         .par_iter_mut()
         .with_min_len(128)
         .enumerate()
-        .for_each(|(i, rho)| {
-            if nl.listed(i) {
+        .for_each(|(i, w)| {
+            if nl.listed(i) && !w.number {
                 // planar in quasi-1D geometry, as the kernel sum
-                *rho = rho.max(number_density_of(p, nl, i, prm.pair_kernel) / VOLUME_BOUND);
+                w.rho = w
+                    .rho
+                    .max(number_density_of(p, nl, i, prm.pair_kernel) / VOLUME_BOUND);
             }
         });
     for g in p.n_fixed_end..p.len() {
         out[g] = out[p.src[g] as usize];
     }
+}
+
+/// A particle's density in the pair weights `S_ij` ([`weight_densities`]), and whether
+/// its density is this step's number density (a kernel sum of the positions, which
+/// cannot drift from the particle spacing).
+#[derive(Debug, Clone, Copy)]
+struct Weight {
+    /// kg/m^3 (planar in quasi-1D geometry).
+    rho: f64,
+    number: bool,
 }
 
 /// The change of `p` and of the axial velocity `u = v . e` from particle `k` over the
@@ -437,7 +475,7 @@ fn pair_terms<const D: usize>(
     prm: &SchemeParams,
     geo: Option<&GeoFactors>,
     grads: &[f64],
-    rho_w: &[f64],
+    rho_w: &[Weight],
 ) -> Option<PairTerms<D>> {
     let xi = p.x[i];
     let vi = p.v[i];
@@ -537,8 +575,8 @@ fn pair_terms<const D: usize>(
     }
     let rhoj = p.rho[j] * geo.map_or(1.0, |g| g.g[j]);
     // the pair's symmetric weight S_ij (see the module doc), with the weight densities
-    let (ri, rj) = (rho_w[i], rho_w[j]);
-    let s_ij = if p.mat[j] == mati {
+    let (ri, rj) = (rho_w[i].rho, rho_w[j].rho);
+    let s_ij = if p.mat[j] == mati && !(rho_w[i].number && rho_w[j].number) {
         let m = 0.5 * (ri + rj);
         1.0 / (m * m)
     } else {
@@ -775,7 +813,7 @@ mod tests {
                 ..Default::default()
             };
             let mut out = Vec::new();
-            compute_rates(p, &nl, &prm, None, &mut Vec::new(), &mut out);
+            compute_rates(p, &nl, &prm, None, &[], &mut Vec::new(), &mut out);
             check(limiter, &prm, &out);
         }
     }
@@ -791,7 +829,7 @@ mod tests {
             let mut grads = Vec::new();
             gradients(&p, &nl, prm, None, &mut grads);
             let mut rho_w = Vec::new();
-            weight_densities(&p, &nl, prm, None, &mut rho_w);
+            weight_densities(&p, &nl, prm, None, &[], &mut rho_w);
             let mut checked = 0;
             for i in 0..p.n_real {
                 let mut s = Sums::<3>::default();
@@ -886,7 +924,7 @@ mod tests {
         };
         let largest_air_rate = |p: &Particles<2>| {
             let mut out = Vec::new();
-            compute_rates(p, &nl, &prm, None, &mut Vec::new(), &mut out);
+            compute_rates(p, &nl, &prm, None, &[], &mut Vec::new(), &mut out);
             (0..p.n_real)
                 .filter(|&i| i != heavy)
                 .map(|i| (out[i].drho / p.rho[i]).abs())
@@ -915,7 +953,7 @@ mod tests {
             ..Default::default()
         };
         let mut out = Vec::new();
-        compute_rates(&p, &nl, &prm, None, &mut Vec::new(), &mut out);
+        compute_rates(&p, &nl, &prm, None, &[], &mut Vec::new(), &mut out);
         // away from the open ends of the lattice
         for (i, r) in out.iter().enumerate().take(55).skip(5) {
             let a_scale = 1e5 / (p.rho[i] * dx);

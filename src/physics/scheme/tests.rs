@@ -191,7 +191,7 @@ fn momentum_rate_sums_to_zero() {
                 energy,
                 pair_kernel,
                 conductivity,
-                density,
+                density: Some(density),
                 gas_mask: 0b01,
                 ..Default::default()
             };
@@ -260,7 +260,7 @@ fn gas_number_forms_are_thermodynamically_consistent() {
     let prm = SchemeParams {
         alpha: 0.0,
         beta: 0.0,
-        density: DensityMode::GasNumber,
+        density: Some(DensityMode::GasNumber),
         continuity: ContinuityForm::Mixed,
         momentum: MomentumForm::Mixed,
         energy: EnergyForm::OwnPressure,
@@ -384,7 +384,8 @@ fn conductivity_moves_heat_from_hot_to_cold_and_conserves_it() {
 fn density_plan_follows_the_options() {
     let plan = |density, reinit_every, step| {
         SchemeParams {
-            density,
+            kind: SchemeKind::Paper,
+            density: Some(density),
             reinit_every,
             ..Default::default()
         }
