@@ -570,7 +570,7 @@ mod tests {
     /// The wall repulsion on one particle at half its range from a lower wall, moving
     /// toward it at 1 m/s, computed by hand: `r0 = h/6`, `D = 1 m^2/s^2` (no explosive,
     /// sound speed below 1 m/s), the force `D (2^12 - 2^4)/r` into the fluid, the step
-    /// limit `xi sqrt(r/a)` (below `r0/sqrt(8 D)`), and the power `m a v`.
+    /// limit `2 xi / omega` with `omega^2 = D (13 2^12 - 5 2^4)/r^2`, and the power `m a v`.
     #[test]
     fn wall_repulsion_force_step_limit_and_power_by_hand() {
         let h = 0.06;
@@ -601,13 +601,64 @@ mod tests {
         let a = (4096.0 - 16.0) / 0.005;
         assert!((rates[0].dv[0] - a).abs() < 1e-9 * a);
         let (dt, who) = w.step_limit();
-        let want = 0.3 * (0.005 / a).sqrt();
+        let want = 0.6 * 0.005 / (13.0 * 4096.0 - 80.0f64).sqrt();
         assert!(want < 0.01 / 8f64.sqrt());
         assert!(
             (dt - want).abs() < 1e-12 * want && who == 0,
             "{dt} vs {want}"
         );
         assert!((w.power() + 2.0 * a).abs() < 1e-9 * a);
+    }
+
+    /// A particle striking a wall and thrown back by the repulsion alone (no pressure: no
+    /// sound speed, no neighbours), integrated by the leapfrog with the repulsion's own
+    /// step limit: the force is conservative, so it leaves at the speed it came
+    /// (measured: within 0.1 % for impact speeds of 0.3-3 times `sqrt(D)`; with the step
+    /// limit used before 2026-12-15, night, `min(r0/sqrt(8 D), xi sqrt(r/a))`, up to 20 %).
+    #[test]
+    fn particle_bounces_off_a_wall_at_the_speed_it_came() {
+        let wall = [Plane {
+            axis: 0,
+            pos: 0.0,
+            upper: false,
+            kind: FaceKind::Wall,
+        }];
+        let mut worst: f64 = 0.0;
+        for v_in in [30.0, 100.0, 300.0] {
+            let mut p = Particles::from_seeds(
+                &[Seed {
+                    x: [0.015],
+                    v: [-v_in],
+                    m: 1.0,
+                    rho: 1.0,
+                    e: 0.0,
+                    h: 0.06,
+                    mat: 0,
+                    t_burn: f64::INFINITY,
+                }],
+                &[],
+            );
+            p.c[0] = 100.0; // D = 1e4 m^2/s^2, fixed at the first application
+            let mut w = WallRepulsion::default();
+            let mut rates = vec![crate::physics::scheme::Rates::<1>::default()];
+            w.apply(&wall, &p, &[], 0.3, &mut rates, |_| true);
+            p.c[0] = 0.0;
+            let mut steps = 0;
+            while !(p.v[0][0] > 0.0 && p.x[0][0] > 0.015) {
+                let dt = w.step_limit().0.min(1e-5);
+                p.v[0][0] += 0.5 * dt * rates[0].dv[0];
+                p.x[0][0] += dt * p.v[0][0];
+                rates[0] = Default::default();
+                w.apply(&wall, &p, &[], 0.3, &mut rates, |_| true);
+                p.v[0][0] += 0.5 * dt * rates[0].dv[0];
+                steps += 1;
+                assert!(steps < 100_000 && p.x[0][0] > 0.0, "{:?}", p.x[0]);
+            }
+            let ratio = p.v[0][0] / v_in;
+            println!("v_in {v_in}: v_out / v_in = {ratio:.5} after {steps} steps");
+            worst = worst.max((ratio - 1.0).abs());
+        }
+        assert!(worst < 0.05, "speed changed by {worst}");
     }
 
     #[test]

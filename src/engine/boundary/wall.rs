@@ -38,11 +38,19 @@ pub fn wall_repulsion(r: f64, r0: f64, d_coef: f64) -> f64 {
 /// the dense air pressed against a chamber's walls sat inside the range and held the
 /// step at `r0/sqrt(8 D)`, 1.1e-7 s, for 91 % of the steps of a 50 x 50 run;
 /// docs/boundaries.md.) The step
-/// resolves the force ("wall repulsion" in the step limiter): no approaching particle
-/// moves more than a fraction xi of its distance to the repulsion's onset in one step,
-/// and within the repulsion the step is at most `1/omega = r0/sqrt(8 D)` (half the
-/// leapfrog's stability limit for the force's linear rise `8 D (r0 - r)/r0^2` at its
-/// onset) and at most `xi sqrt(r/a)`.
+/// resolves the force ("wall repulsion" in the step limiter): an approaching particle
+/// moves in one step at most a fraction xi of its distance to the repulsion's onset plus
+/// a tenth of the range, and inside the range at most a fraction xi of a tenth of its
+/// depth (the stiffness grows as `r^-14`); inside the range also `omega dt <= 2 xi` (0.6
+/// at the default Courant number), with `omega^2 = |da/dr| = D (13 q^12 - 5 q^4)/r^2`,
+/// `q = r0/r`, the frequency of a small oscillation at the particle's depth. (Before
+/// 2026-12-15, night, an approaching particle could always take `r0/sqrt(8 D)` and inside
+/// the step was `min(r0/sqrt(8 D), xi sqrt(r/a))`: a particle faster than `sqrt(D)` took
+/// one step deep into the force (thrown back at 7.7 times its speed in the test
+/// `particle_bounces_off_a_wall_at_the_speed_it_came`), and deep in the force `omega dt`
+/// exceeded 1: a lone water particle striking a chamber wall at 830 m/s came back at
+/// 1030 m/s, and the shield 1.4 at 50 x 50 gained 3.6 % of its energy by 1 ms;
+/// docs/boundaries.md.)
 #[derive(Debug, Clone)]
 pub struct WallRepulsion {
     /// Smallest stable step of the particles under the wall repulsion, s, and which.
@@ -165,7 +173,6 @@ impl WallRepulsion {
                     continue; // neither approaching nor inside the range
                 }
                 let d_i = self.d_mat.get(p.mat[i] as usize).copied().unwrap_or(1.0);
-                let t_stiff = r0 / (8.0 * d_i).sqrt();
                 // speed toward the wall: no step may carry a particle near the wall across
                 // more than a fraction xi of its distance to it, or it lands deep inside the
                 // stiff (r^-13) repulsion and is thrown back with energy it never had
@@ -175,13 +182,20 @@ impl WallRepulsion {
                     -p.v[i][pl.axis]
                 };
                 if toward > 0.0 {
-                    let dt = (xi * (r - r0) / toward).max(t_stiff);
+                    // outside the range: a fraction xi of the distance to the onset plus a
+                    // tenth of the range (so that the particle gets there); inside: a
+                    // fraction xi of a tenth of its depth (the force's stiffness grows as
+                    // r^-14, so a step must not carry the particle much deeper)
+                    let dt = xi * ((r - r0).max(0.0) + 0.1 * r.min(r0)) / toward;
                     self.dt_of[i] = self.dt_of[i].min(dt);
                 }
                 let a = wall_repulsion(r, r0, d_i);
                 if a != 0.0 {
-                    // and resolve the repulsion itself: its stiffness and the distance
-                    let dt = (xi * (r / a).sqrt()).min(t_stiff);
+                    // and resolve the repulsion itself: omega dt <= 2 xi for a small
+                    // oscillation at this depth, omega^2 = |da/dr|
+                    let q4 = (r0 / r).powi(4);
+                    let omega = (d_i * (13.0 * q4 * q4 * q4 - 5.0 * q4)).sqrt() / r;
+                    let dt = 2.0 * xi / omega;
                     self.dt_of[i] = self.dt_of[i].min(dt);
                     // the force points into the fluid
                     let an = if pl.upper { -a } else { a };
