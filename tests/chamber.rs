@@ -284,7 +284,8 @@ const PREVIOUS_SCHEME: [&str; 12] = [
 /// Robust answers: perturbing the initial positions at the 1e-12 relative level moves no
 /// gauge peak by 2 % or more and no arrival by 5 % or more (contact shield 1.0, 30 x 30,
 /// the incident shocks to 0.3 ms), on the default scheme and on the previous chamber
-/// scheme ([`PREVIOUS_SCHEME`]). Measured on 2026-12-15: both the same to 7 digits. The
+/// scheme ([`PREVIOUS_SCHEME`]). Measured on 2026-12-15 (night): the default's peaks within
+/// 2.4e-11 (relative), the previous scheme's the same to 7 digits. The
 /// default moved the peaks by up to 5.9 % before its corrected gradients were regularised
 /// (`riemann::GRADIENT_REGULARISATION`, docs/multimaterial.md section 7).
 #[test]
@@ -313,13 +314,12 @@ fn gauge_peaks_do_not_depend_on_1e_12_perturbations() {
 /// Robust answers: the gas pressure of the chamber without water at 5 ms (24 x 24) changes
 /// by less than 2 % when the initial positions are perturbed at the 1e-12 level, measured
 /// as the gas volume average. Issue 13 asks 1 % of the reported equilibrium pressure; that
-/// is met by the volume average but not by the gauges: measured on 2026-12-15 with the
-/// default scheme (refined charge), every run settled, the volume average moved by 0.01 /
-/// 0.45 / 0.01 % (55.94 / 55.94 / 56.19 / 55.95 bar), the gauges' `equilibrium_p` (printed
-/// beside it) by 3.6 / 7.8 / 0.5 % (53.4 / 55.3 / 57.5 / 53.6 bar): on this grid the
-/// gauges read a few particles each. Every run goes to 5 ms (`equilibrium.stop = false`):
-/// a run that settles stops there, and runs stopped at different times moved by 2.5 %
-/// (previous scheme).
+/// is met by the volume average but not by the gauges: measured on 2026-12-15 (night) on
+/// the default scheme, every run settled, the volume average moved by up to 0.88 % (55.66 /
+/// 55.39 / 55.59 / 56.15 bar), the gauges' `equilibrium_p` (printed beside it) by up to
+/// 3.7 % (55.2 / 56.3 / 55.1 / 57.2 bar): on this grid the gauges read a few particles
+/// each. Every run goes to 5 ms (`equilibrium.stop = false`): a run that settles stops
+/// there, and runs stopped at different times moved by 2.5 % (previous scheme).
 #[test]
 #[ignore = "long verification suite, run by .ci/run (four 24 x 24 chamber runs to 5 ms)"]
 fn gas_pressure_does_not_depend_on_1e_12_perturbations() {

@@ -259,8 +259,8 @@ fn mirror_to_ghosts<const D: usize>(p: &Particles<D>, out: &mut [f64]) {
 /// `1/lambda` and changes continuously with the particles (before, a matrix below `1e-6`
 /// of its scale switched the gradients to zero). Measured on the contact shield 1.0 at
 /// 30 x 30 to 0.3 ms with three 1e-12 perturbations of the initial positions: without
-/// it the gauge peaks moved by up to 5.9 %, with 0.1 by less than 1e-5 (printed to 0.001
-/// %); a full kernel's gradients are 10 % smaller (docs/multimaterial.md section 7).
+/// it the gauge peaks moved by up to 5.9 %, with 0.1 by at most 2.4e-11 (relative); a
+/// full kernel's gradients are 10 % smaller (docs/multimaterial.md section 7).
 pub const GRADIENT_REGULARISATION: f64 = 0.1;
 
 /// Inverse of a small symmetric positive matrix by Gauss-Jordan elimination with partial
