@@ -47,10 +47,12 @@
 //! back towards the first-order state ([`heats_both`]), so that every particle's energy
 //! change is its own pressure's work plus a non-negative heating.
 //!
-//! The density is integrated per particle (continuity, with the floor of
-//! [`super::DensityPlan::Floor`]), so a material interface stays sharp; with `density =
-//! "gas_number"` a gas particle among gas particles of alike mass takes its number density
-//! instead ([`super::density::MASS_MATCH`]; measured in docs/multimaterial.md section 7).
+//! This is the default scheme. With its default `density = "gas_number"` a gas particle
+//! among gas particles of alike mass takes its number density
+//! ([`super::density::MASS_MATCH`]); every other particle (and every particle with
+//! `density = "continuity"`) integrates its density (continuity, with the floor of
+//! [`super::DensityPlan::Floor`]), so that a material interface stays sharp (measured in
+//! docs/multimaterial.md section 7).
 
 use super::density::number_density_of;
 use super::{pair_grad, GeoFactors, Limiter, Rates, SchemeParams};
