@@ -612,9 +612,10 @@ mod tests {
 
     /// A particle striking a wall and thrown back by the repulsion alone (no pressure: no
     /// sound speed, no neighbours), integrated by the leapfrog with the repulsion's own
-    /// step limit: the force is conservative, so it leaves at the speed it came
-    /// (measured: within 0.1 % for impact speeds of 0.3-3 times `sqrt(D)`; with the step
-    /// limit used before 2026-12-15, night, `min(r0/sqrt(8 D), xi sqrt(r/a))`, up to 20 %).
+    /// step limit: the force is conservative, so it leaves at the speed it came, within
+    /// 5 % (measured: speed out / in 1.0013, 1.023, 1.030 at 0.3, 1 and 3 times
+    /// `sqrt(D)`; with the step limit used before 2026-12-15, night, 1.0013, 1.013 and
+    /// 7.74).
     #[test]
     fn particle_bounces_off_a_wall_at_the_speed_it_came() {
         let wall = [Plane {

@@ -184,6 +184,7 @@ fn free_pair_conserves_momentum_and_energy() {
     // pair starts to approach, so the order is lower (measured: 1.6e-3 and 7.4e-4)
     let riemann = SchemeKind::Riemann;
     let (coarse, fine) = (run(0.3, riemann), run(0.15, riemann));
+    println!("Riemann: energy drift {coarse:.3e} (Courant 0.3), {fine:.3e} (0.15)");
     assert!(coarse < 3e-3, "Riemann: energy drift {coarse}");
     assert!(fine < 0.6 * coarse, "Riemann: {fine} vs {coarse}");
 }
