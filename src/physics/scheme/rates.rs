@@ -115,7 +115,7 @@ const fn stride(d: usize) -> usize {
 /// one is selected, which is cheaper than a mispredicted branch); equal to
 /// [`super::pair_grad`].
 #[inline(always)]
-fn grad_pair<const D: usize>(
+pub(super) fn grad_pair<const D: usize>(
     r: f64,
     inv_r: f64,
     (hi, ihi): (f64, f64),

@@ -55,10 +55,10 @@
 //! docs/multimaterial.md section 7).
 
 use super::density::number_density_of;
-use super::{pair_grad, GeoFactors, Limiter, Rates, SchemeParams};
+use super::rates::grad_pair;
+use super::{GeoFactors, Limiter, Rates, SchemeParams};
 use crate::engine::neighbors::NeighbourList;
 use crate::engine::particles::Particles;
-use crate::vector::dot;
 use rayon::prelude::*;
 
 /// The slope limiter of the reconstruction: `a` is the particle's own gradient projected
@@ -110,15 +110,28 @@ pub fn acoustic_star(
     let du = u_l - u_r;
     let w = slope * du.max(0.0);
     let sdp = slope * (p_l - p_r).abs();
-    let z_l = (rc_l.0 * (rc_l.1 + w)).max((sdp * rc_l.0).sqrt());
-    let z_r = (rc_r.0 * (rc_r.1 + w)).max((sdp * rc_r.0).sqrt());
+    // max(rho (c + w), sqrt(sdp rho)), compared in squares: the root is taken only where
+    // the strong-shock floor wins (a few pairs at a shock)
+    #[inline(always)]
+    fn impedance(rho: f64, cw: f64, sdp: f64) -> f64 {
+        let z = rho * cw;
+        let floor2 = sdp * rho;
+        if z * z >= floor2 {
+            z
+        } else {
+            floor2.sqrt()
+        }
+    }
+    let z_l = impedance(rc_l.0, rc_l.1 + w, sdp);
+    let z_r = impedance(rc_r.0, rc_r.1 + w, sdp);
     let zs = z_l + z_r;
     if !(zs > 0.0) {
         // two particles without sound speed (inert, unreacted): no interaction beyond the mean
         return (0.5 * (p_l + p_r), 0.5 * (u_l + u_r));
     }
-    let p = (z_r * p_l + z_l * p_r + z_l * z_r * du) / zs;
-    let u = (z_l * u_l + z_r * u_r + p_l - p_r) / zs;
+    let izs = 1.0 / zs;
+    let p = (z_r * p_l + z_l * p_r + z_l * z_r * du) * izs;
+    let u = (z_l * u_l + z_r * u_r + p_l - p_r) * izs;
     (p, u)
 }
 
@@ -145,22 +158,93 @@ pub fn heats_both(ps: f64, us: f64, (p_i, u_i): (f64, f64), (p_j, u_j): (f64, f6
     (ps - p_i) * (u_i - us) >= 0.0 && (ps - p_j) * (us - u_j) >= 0.0
 }
 
-/// Per-particle gradients for the reconstruction, packed in `out` as `D` components of
-/// `grad p` followed by the `D x D` matrix `dv_a/dx_k` (row `a`), for every particle of
-/// the store (ghosts: their source's, mirrored; zero for fixed particles), over the neighbours of the same
-/// material (a reconstruction never reaches across an interface). The SPH gradient
-/// `grad f_i = sum_j (m_j/rho_j) (f_j - f_i) grad_i W_ij` (eq. (11) of the paper with the
-/// difference form, exact for constant `f`), with planar densities in quasi-1D geometry.
-pub fn gradients<const D: usize>(
+/// Fields of a particle's record in the packed array that the pair loop reads (one
+/// contiguous record per particle instead of a dozen arrays, so that a neighbour costs
+/// two or three cache lines): `x (D), v (D)`, then these offsets after `2 D`.
+const H: usize = 0;
+/// `1/h`, 1/m.
+const IH: usize = 1;
+/// Planar density (`rho g` in quasi-1D geometry), kg/m^3.
+const RHO: usize = 2;
+/// True density, kg/m^3 (for the impedance).
+const RT: usize = 3;
+/// Mass, kg.
+const M: usize = 4;
+/// Sound speed, m/s.
+const C: usize = 5;
+/// The pressure the particle brings to its pairs ([`pressure`]), Pa.
+const P: usize = 6;
+/// Material index.
+const MAT: usize = 7;
+/// 1 for a gas, else 0.
+const GAS: usize = 8;
+/// The weight density of [`weight_densities`] (planar), kg/m^3.
+const RW: usize = 9;
+/// 1 where the density is this step's number density, else 0.
+const NUM: usize = 10;
+
+/// Length of a record, f64s.
+const fn stride(d: usize) -> usize {
+    2 * d + 11
+}
+
+/// Length of a particle's gradients: `grad p` (D), then `dv_a/dx_k` (D x D, row `a`).
+const fn grad_stride(d: usize) -> usize {
+    d + d * d
+}
+
+/// Packs every particle's record ([`stride`]; the weight fields by [`weight_densities`])
+/// and its gradients ([`gradients`]) into `buf`, and returns the two parts.
+fn prepare<'a, const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     prm: &SchemeParams,
     geo: Option<&GeoFactors>,
-    out: &mut Vec<f64>,
+    number: &[(f64, bool)],
+    buf: &'a mut Vec<f64>,
+) -> (&'a [f64], &'a [f64]) {
+    let s = stride(D);
+    let n = p.len();
+    buf.clear();
+    buf.resize(n * (s + grad_stride(D)), 0.0);
+    let (rec, grads) = buf.split_at_mut(n * s);
+    rec.par_chunks_mut(s)
+        .with_min_len(1024)
+        .enumerate()
+        .for_each(|(k, r)| {
+            r[..D].copy_from_slice(&p.x[k]);
+            r[D..2 * D].copy_from_slice(&p.v[k]);
+            let f = &mut r[2 * D..];
+            f[H] = p.h[k];
+            f[IH] = 1.0 / p.h[k];
+            f[RHO] = p.rho[k] * geo.map_or(1.0, |g| g.g[k]);
+            f[RT] = p.rho[k];
+            f[M] = p.m[k];
+            f[C] = p.c[k];
+            f[P] = pressure(p, prm, k);
+            f[MAT] = p.mat[k] as f64;
+            f[GAS] = if prm.is_gas(p.mat[k]) { 1.0 } else { 0.0 };
+        });
+    weight_densities(p, nl, prm, number, rec);
+    gradients(p, nl, prm, rec, grads);
+    (rec, grads)
+}
+
+/// Per-particle gradients for the reconstruction, packed in `out` ([`grad_stride`] per
+/// particle), for every particle of the store (ghosts: their source's, mirrored; zero for
+/// fixed particles), over the neighbours of the same material (a reconstruction never
+/// reaches across an interface), from the records `rec` ([`prepare`]). The SPH gradient
+/// `grad f_i = sum_j (m_j/rho_j) (f_j - f_i) grad_i W_ij` (eq. (11) of the paper with the
+/// difference form, exact for constant `f`), with planar densities in quasi-1D geometry,
+/// corrected by the kernel's moment matrix.
+fn gradients<const D: usize>(
+    p: &Particles<D>,
+    nl: &NeighbourList,
+    prm: &SchemeParams,
+    rec: &[f64],
+    out: &mut [f64],
 ) {
-    let stride = D + D * D;
-    out.clear();
-    out.resize(p.len() * stride, 0.0);
+    let (s, stride) = (stride(D), grad_stride(D));
     if prm.limiter == Limiter::None {
         return;
     }
@@ -169,28 +253,30 @@ pub fn gradients<const D: usize>(
         .with_min_len(128)
         .enumerate()
         .for_each(|(i, g)| {
-            let xi = p.x[i];
-            let ihi = 1.0 / p.h[i];
+            let ri = &rec[i * s..(i + 1) * s];
+            let fi = &ri[2 * D..];
+            let (hi, ihi, pi, mati) = (fi[H], fi[IH], fi[P], fi[MAT]);
             // the kernel's moment matrix M = -sum_j V_j dx dx^T g (exact gradients of linear
             // fields: grad f = M^-1 sum_j V_j (f_j - f_i) grad_i W_ij, Bonet & Lok 1999), which
             // also holds where the kernel is cut by an interface or a free surface
             let mut mm = [[0.0; D]; D];
             for &j in nl.of(i) {
                 let j = j as usize;
-                if p.mat[j] != p.mat[i] {
+                let rj = &rec[j * s..(j + 1) * s];
+                let fj = &rj[2 * D..];
+                if fj[MAT] != mati {
                     continue;
                 }
                 let mut dx = [0.0; D];
                 let mut r2 = 0.0;
                 for k in 0..D {
-                    dx[k] = xi[k] - p.x[j][k];
+                    dx[k] = ri[k] - rj[k];
                     r2 += dx[k] * dx[k];
                 }
                 let r = r2.sqrt();
-                let gw = pair_grad::<D>(r, ihi, p.h[i], p.h[j], prm.pair_kernel);
-                let rhoj = p.rho[j] * geo.map_or(1.0, |f| f.g[j]);
-                let w = p.m[j] / rhoj * gw; // grad_i W_ij = dx * gw
-                let dp = pressure(p, prm, j) - pressure(p, prm, i);
+                let gw = grad_pair::<D>(r, 1.0 / r, (hi, ihi), (fj[H], fj[IH]), prm.pair_kernel);
+                let w = fj[M] / fj[RHO] * gw; // grad_i W_ij = dx * gw
+                let dp = fj[P] - pi;
                 for k in 0..D {
                     g[k] += w * dp * dx[k];
                     for l in 0..D {
@@ -198,7 +284,7 @@ pub fn gradients<const D: usize>(
                     }
                 }
                 for a in 0..D {
-                    let dv = p.v[j][a] - p.v[i][a];
+                    let dv = rj[D + a] - ri[D + a];
                     for k in 0..D {
                         g[D + a * D + k] += w * dv * dx[k];
                     }
@@ -322,10 +408,10 @@ fn pressure<const D: usize>(p: &Particles<D>, prm: &SchemeParams, k: usize) -> f
 /// `u*` and weight for `i, j` and `j, i`, exactly, in floating point), from the particle of
 /// the lower index, and its terms go to both; a pair with a ghost or a fixed particle goes
 /// to the real one only. The accumulation runs in index order on one thread, so the sums
-/// are the same for any thread count (the gradients and weight densities before it run in
-/// parallel). Measured on the 50 x 50 chamber without water (refined charge, to its
-/// settled state, one thread): the rates took 47 s against 138 s with every pair
-/// evaluated from both sides.
+/// are the same for any thread count (the records, weight densities and gradients before
+/// it are made in parallel). Measured on the 50 x 50 chamber without water (refined
+/// charge, to its settled state, one thread): the rates took 47 s against 138 s with every
+/// pair evaluated from both sides.
 pub fn compute_rates<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
@@ -335,10 +421,7 @@ pub fn compute_rates<const D: usize>(
     scratch: &mut Vec<f64>,
     out: &mut Vec<Rates<D>>,
 ) {
-    gradients(p, nl, prm, geo, scratch);
-    let mut rho_w = Vec::new();
-    weight_densities(p, nl, prm, geo, number, &mut rho_w);
-    let grads: &[f64] = scratch;
+    let (rec, grads) = prepare(p, nl, prm, geo, number, scratch);
     let n = p.n_real;
     let mut sums = vec![Sums::<D>::default(); n];
     for i in 0..n {
@@ -348,12 +431,12 @@ pub fn compute_rates<const D: usize>(
             if both && j < i {
                 continue; // evaluated from j
             }
-            let Some(t) = pair_terms(i, j, p, prm, geo, grads, &rho_w) else {
+            let Some(t) = pair_terms::<D>(i, j, rec, grads, prm) else {
                 continue;
             };
-            sums[i].add(&t, p.m[j], t.rho_j, 1.0);
+            sums[i].add(&t, rec[j * stride(D) + 2 * D + M], t.rho_j, 1.0);
             if both {
-                sums[j].add(&t, p.m[i], t.rho_i, -1.0);
+                sums[j].add(&t, rec[i * stride(D) + 2 * D + M], t.rho_i, -1.0);
             }
         }
     }
@@ -388,48 +471,40 @@ fn weight_densities<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     prm: &SchemeParams,
-    geo: Option<&GeoFactors>,
     number: &[(f64, bool)],
-    out: &mut Vec<Weight>,
+    rec: &mut [f64],
 ) {
-    out.clear();
-    out.extend((0..p.len()).map(|k| Weight {
-        rho: p.rho[k] * geo.map_or(1.0, |f| f.g[k]),
-        number: k < p.n_real && number.get(k).is_some_and(|t| t.1),
-    }));
-    out[..p.n_real]
-        .par_iter_mut()
+    let s = stride(D);
+    rec[..p.n_real * s]
+        .par_chunks_mut(s)
         .with_min_len(128)
         .enumerate()
-        .for_each(|(i, w)| {
-            if nl.listed(i) && !w.number {
+        .for_each(|(i, r)| {
+            let f = &mut r[2 * D..];
+            let num = number.get(i).is_some_and(|t| t.1);
+            f[NUM] = if num { 1.0 } else { 0.0 };
+            f[RW] = f[RHO];
+            if nl.listed(i) && !num {
                 // planar in quasi-1D geometry, as the kernel sum
-                w.rho = w
-                    .rho
-                    .max(number_density_of(p, nl, i, prm.pair_kernel) / VOLUME_BOUND);
+                f[RW] = f[RW].max(number_density_of(p, nl, i, prm.pair_kernel) / VOLUME_BOUND);
             }
         });
+    // fixed particles take their own density; ghosts their source's weight
+    for k in p.n_real..p.n_fixed_end {
+        rec[k * s + 2 * D + RW] = rec[k * s + 2 * D + RHO];
+    }
     for g in p.n_fixed_end..p.len() {
-        out[g] = out[p.src[g] as usize];
+        let src = p.src[g] as usize;
+        for f in [RW, NUM] {
+            rec[g * s + 2 * D + f] = rec[src * s + 2 * D + f];
+        }
     }
 }
 
-/// A particle's density in the pair weights `S_ij` ([`weight_densities`]), and whether
-/// its density is this step's number density (a kernel sum of the positions, which
-/// cannot drift from the particle spacing).
-#[derive(Debug, Clone, Copy)]
-struct Weight {
-    /// kg/m^3 (planar in quasi-1D geometry).
-    rho: f64,
-    number: bool,
-}
-
-/// The change of `p` and of the axial velocity `u = v . e` from particle `k` over the
-/// separation `d` (its gradients projected), for the reconstruction.
+/// The change of `p` and of the axial velocity `u = v . e` over the separation `d`, from
+/// a particle's gradients `g` ([`grad_stride`]) projected, for the reconstruction.
 #[inline(always)]
-fn projected<const D: usize>(grads: &[f64], k: usize, d: &[f64; D], e: &[f64; D]) -> (f64, f64) {
-    let s = D + D * D;
-    let g = &grads[k * s..(k + 1) * s];
+fn projected<const D: usize>(g: &[f64], d: &[f64; D], e: &[f64; D]) -> (f64, f64) {
     let mut dp = 0.0;
     let mut du = 0.0;
     for a in 0..D {
@@ -473,48 +548,47 @@ struct PairTerms<const D: usize> {
 fn pair_terms<const D: usize>(
     i: usize,
     j: usize,
-    p: &Particles<D>,
-    prm: &SchemeParams,
-    geo: Option<&GeoFactors>,
+    rec: &[f64],
     grads: &[f64],
-    rho_w: &[Weight],
+    prm: &SchemeParams,
 ) -> Option<PairTerms<D>> {
-    let xi = p.x[i];
-    let vi = p.v[i];
-    let hi = p.h[i];
-    let ihi = 1.0 / hi;
-    let rhoi = p.rho[i] * geo.map_or(1.0, |g| g.g[i]); // planar density
-    let rci = (p.rho[i], p.c[i]);
-    let gas_i = prm.is_gas(p.mat[i]);
-    let pi = pressure(p, prm, i);
-    let mati = p.mat[i];
+    let (s, gs) = (stride(D), grad_stride(D));
+    let ri = &rec[i * s..(i + 1) * s];
+    let rj = &rec[j * s..(j + 1) * s];
+    let (fi, fj) = (&ri[2 * D..], &rj[2 * D..]);
     let mut d = [0.0; D]; // x_j - x_i
     let mut r2 = 0.0;
     for k in 0..D {
-        d[k] = p.x[j][k] - xi[k];
+        d[k] = rj[k] - ri[k];
         r2 += d[k] * d[k];
     }
     if r2 == 0.0 {
         return None;
     }
     let r = r2.sqrt();
+    let inv_r = 1.0 / r;
     let mut e = [0.0; D];
+    let (mut ui, mut uj, mut v2) = (0.0, 0.0, 0.0);
     for k in 0..D {
-        e[k] = d[k] / r;
+        e[k] = d[k] * inv_r;
+        ui += ri[D + k] * e[k];
+        uj += rj[D + k] * e[k];
+        let w = ri[D + k] - rj[D + k];
+        v2 += w * w;
     }
     // grad_i W_ij = (x_i - x_j) g = |dW/dr| e, with |dW/dr| = -r g
-    let gw = -r * pair_grad::<D>(r, ihi, hi, p.h[j], prm.pair_kernel);
-    let vj = &p.v[j];
-    let ui = dot(&vi, &e);
-    let uj = dot(vj, &e);
-    let pj = pressure(p, prm, j);
+    let gw = -r * grad_pair::<D>(r, inv_r, (fi[H], fi[IH]), (fj[H], fj[IH]), prm.pair_kernel);
+    let (pi, pj) = (fi[P], fj[P]);
+    let same = fi[MAT] == fj[MAT];
+    let gi = &grads[i * gs..(i + 1) * gs];
+    let gj = &grads[j * gs..(j + 1) * gs];
     // limited reconstruction to the midpoint
-    let (p_l, u_l, p_r, u_r) = if p.mat[j] == mati {
+    let (p_l, u_l, p_r, u_r) = if same {
         // the pair's difference `c` against each particle's difference on its far side
         // (`2 g.d - c`, from its gradient g: the SPH analogue of MUSCL's one-sided
         // differences, zero on the far side of a jump)
-        let (dpi, dui) = projected(grads, i, &d, &e);
-        let (dpj, duj) = projected(grads, j, &d, &e);
+        let (dpi, dui) = projected(gi, &d, &e);
+        let (dpj, duj) = projected(gj, &d, &e);
         let (dp_c, du_c) = (pj - pi, uj - ui);
         let lim = |g: f64, c: f64| limit(2.0 * g - c, c, prm.limiter);
         (
@@ -531,64 +605,58 @@ fn pair_terms<const D: usize>(
         // sets u*, and without its slope u* = u_heavy, so that its interface pairs would
         // give it no volume change at all (a products particle beside air would expand
         // only through its products neighbours, like a particle at a free surface)
-        let (_, dui) = projected(grads, i, &d, &e);
-        let (_, duj) = projected(grads, j, &d, &e);
+        let (_, dui) = projected(gi, &d, &e);
+        let (_, duj) = projected(gj, &d, &e);
         let du_c = uj - ui;
-        let (ext_i, ext_j) = if p.rho[i] * p.c[i] >= p.rho[j] * p.c[j] {
+        let (ext_i, ext_j) = if fi[RT] * fi[C] >= fj[RT] * fj[C] {
             (0.5 * dui, 0.5 * limit(duj, du_c, prm.limiter))
         } else {
             (0.5 * limit(dui, du_c, prm.limiter), 0.5 * duj)
         };
         (pi, ui + ext_i, pj, uj - ext_j)
     };
-    let rcj = (p.rho[j], p.c[j]);
-    let (mut ps, mut us) = (0.0, 0.0);
+    let (rci, rcj) = ((fi[RT], fi[C]), (fj[RT], fj[C]));
     // the second-law fallback (see `heats_both`): the reconstruction's increments
     // halved, then the first-order state, which always passes
-    for (k, phi) in [1.0, 0.5, 0.0].into_iter().enumerate() {
-        let at = |own: f64, rec: f64| own + phi * (rec - own);
+    let (mut ps, mut us) = acoustic_star(p_l, u_l, rci, p_r, u_r, rcj, prm.shock_slope);
+    if !heats_both(ps, us, (pi, ui), (pj, uj)) {
+        let mid = |own: f64, rec: f64| own + 0.5 * (rec - own);
         (ps, us) = acoustic_star(
-            at(pi, p_l),
-            at(ui, u_l),
+            mid(pi, p_l),
+            mid(ui, u_l),
             rci,
-            at(pj, p_r),
-            at(uj, u_r),
+            mid(pj, p_r),
+            mid(uj, u_r),
             rcj,
             prm.shock_slope,
         );
-        if k == 2 || heats_both(ps, us, (pi, ui), (pj, uj)) {
-            break;
+        if !heats_both(ps, us, (pi, ui), (pj, uj)) {
+            (ps, us) = acoustic_star(pi, ui, rci, pj, uj, rcj, prm.shock_slope);
         }
     }
     // a gas cannot take tension: between gases the interface pressure of an opening
     // pair stays >= 0; otherwise >= the lower of the two pressures if that is negative
     // (a liquid under tension, docs/multimaterial.md)
-    let floor = if gas_i && prm.is_gas(p.mat[j]) {
+    let floor = if fi[GAS] > 0.0 && fj[GAS] > 0.0 {
         0.0
     } else {
         pi.min(pj).min(0.0)
     };
     ps = ps.max(floor);
-    if p.mat[j] != mati && prm.interface_repulsion > 0.0 {
+    if !same && prm.interface_repulsion > 0.0 {
         // Monaghan & Rafiee (2013): a repulsion between unlike particles, here added
         // to the pair's interface pressure (so that the pair's work stays p* (v - v*)
         // and total energy is conserved)
         ps += prm.interface_repulsion * (pi.abs() + pj.abs());
     }
-    let rhoj = p.rho[j] * geo.map_or(1.0, |g| g.g[j]);
     // the pair's symmetric weight S_ij (see the module doc), with the weight densities
-    let (ri, rj) = (rho_w[i].rho, rho_w[j].rho);
-    let s_ij = if p.mat[j] == mati && !(rho_w[i].number && rho_w[j].number) {
-        let m = 0.5 * (ri + rj);
+    let (wi, wj) = (fi[RW], fj[RW]);
+    let s_ij = if same && !(fi[NUM] > 0.0 && fj[NUM] > 0.0) {
+        let m = 0.5 * (wi + wj);
         1.0 / (m * m)
     } else {
-        1.0 / (ri * rj)
+        1.0 / (wi * wj)
     };
-    let mut v2 = 0.0;
-    for k in 0..D {
-        let w = vi[k] - vj[k];
-        v2 += w * w;
-    }
     Some(PairTerms {
         e,
         w: 2.0 * s_ij * gw,
@@ -598,8 +666,8 @@ fn pair_terms<const D: usize>(
         dj: us - uj,
         approach: ui - uj,
         v2,
-        rho_i: rhoi,
-        rho_j: rhoj,
+        rho_i: fi[RHO],
+        rho_j: fj[RHO],
     })
 }
 
@@ -683,6 +751,7 @@ mod tests {
     use crate::engine::neighbors::Grid;
     use crate::engine::particles::Seed;
     use crate::exact::riemann::{Primitive, RiemannProblem};
+    use crate::vector::dot;
 
     /// The acoustic state of two equal states is that state; swapping the sides mirrors it;
     /// for a weak wave it is the exact Riemann solution to second order in the amplitude.
@@ -828,16 +897,14 @@ mod tests {
         let p = random_particles(300, 4242);
         for_each_limiter(&p, |limiter, prm, out| {
             let nl = neighbours(&p, 2.0 * p.h.iter().cloned().fold(0.0, f64::max));
-            let mut grads = Vec::new();
-            gradients(&p, &nl, prm, None, &mut grads);
-            let mut rho_w = Vec::new();
-            weight_densities(&p, &nl, prm, None, &[], &mut rho_w);
+            let mut buf = Vec::new();
+            let (rec, grads) = prepare(&p, &nl, prm, None, &[], &mut buf);
             let mut checked = 0;
             for i in 0..p.n_real {
                 let mut s = Sums::<3>::default();
                 for &j in nl.of(i) {
                     let j = j as usize;
-                    if let Some(t) = pair_terms(i, j, &p, prm, None, &grads, &rho_w) {
+                    if let Some(t) = pair_terms::<3>(i, j, rec, grads, prm) {
                         s.add(&t, p.m[j], t.rho_j, 1.0);
                     }
                 }
