@@ -441,6 +441,8 @@ impl<const D: usize> Simulation<D> {
         );
         self.timing.rates_s += lap.lap();
         let nl = &self.neighbours;
+        // one global step: the wall force in the sub-cycled drift (r-RESPA)
+        self.wall.set_subcycle(self.stepping.levels == 0);
         self.wall.apply(
             &self.planes,
             &self.particles,
@@ -705,12 +707,25 @@ impl<const D: usize> Simulation<D> {
         self.e_half.resize(n, 0.0);
         self.h_old.clear();
         self.h_old.extend_from_slice(&p.h[..n]);
+        // with the wall force in the drift (WallRepulsion::drift, r-RESPA): the SPH half
+        // kick, the sub-cycled drift under the wall force, the SPH half kick
+        let subcycle = self.wall.subcycles();
+        let mut wall_work = 0.0;
         for i in 0..n {
             let r = &self.rates[i];
             let mut vh = p.v[i];
             for k in 0..D {
                 vh[k] += half * r.dv[k];
-                p.x[i][k] += dt * vh[k];
+            }
+            if subcycle {
+                let (x, h, mat) = (&mut p.x[i], p.h[i], p.mat[i]);
+                wall_work += p.m[i] * self.wall.drift(&self.planes, mat, h, x, &mut vh, dt);
+            } else {
+                for k in 0..D {
+                    p.x[i][k] += dt * vh[k];
+                }
+            }
+            for k in 0..D {
                 p.v[i][k] = vh[k] + half * r.dv[k];
             }
             self.v_half[i] = vh;
@@ -719,6 +734,7 @@ impl<const D: usize> Simulation<D> {
             p.rho[i] = self.rho_half[i] + half * r.drho;
             p.e[i] = self.e_half[i] + half * r.de;
         }
+        self.wall_work += wall_work;
         self.finish_drift(dt, self.t + dt)?;
         self.timing.step_s += lap.lap();
         self.evaluate();

@@ -662,6 +662,65 @@ mod tests {
         assert!(worst < 0.05, "speed changed by {worst}");
     }
 
+    /// The same strike with the force in the sub-cycled drift (r-RESPA,
+    /// `WallRepulsion::drift`), in outer steps far longer than the bounce (1 ms, the
+    /// particle crossing the 0.01 m range in 0.03-0.3 ms): the particle still leaves at
+    /// the speed it came, within 0.5 % up to 30 times `sqrt(D)` (measured: 1.00067,
+    /// 1.00168, 1.00256, 1.00341 at 0.3, 1, 3 and 30 times, in 77-208 sub-steps); the work recorded is the change of its
+    /// kinetic energy; a particle moving away from the wall or out of reach drifts in one
+    /// piece.
+    #[test]
+    fn subcycled_drift_bounces_a_particle_at_the_speed_it_came() {
+        let wall = [Plane {
+            axis: 0,
+            pos: 0.0,
+            upper: false,
+            kind: FaceKind::Wall,
+        }];
+        let mut worst: f64 = 0.0;
+        for v_in in [30.0, 100.0, 300.0, 3000.0] {
+            let mut p = Particles::from_seeds(
+                &[Seed {
+                    x: [0.015],
+                    v: [-v_in],
+                    m: 1.0,
+                    rho: 1.0,
+                    e: 0.0,
+                    h: 0.06,
+                    mat: 0,
+                    t_burn: f64::INFINITY,
+                }],
+                &[],
+            );
+            p.c[0] = 100.0; // D = 1e4 m^2/s^2, fixed at the first application
+            let mut w = WallRepulsion::default();
+            w.set_subcycle(true);
+            let mut rates = vec![crate::physics::scheme::Rates::<1>::default()];
+            w.apply(&wall, &p, &[], 0.3, &mut rates, |_| true);
+            assert!(w.subcycles() && rates[0].dv[0] == 0.0 && w.step_limit().0.is_infinite());
+            let (mut x, mut v) = ([0.015], [-v_in]);
+            let mut work = 0.0;
+            for _ in 0..3 {
+                work += w.drift(&wall, 0, 0.06, &mut x, &mut v, 1e-3);
+                assert!(x[0] > 0.0, "{x:?}");
+            }
+            let ratio = v[0] / v_in;
+            let de = 0.5 * (v[0] * v[0] - v_in * v_in);
+            println!(
+                "v_in {v_in}: v_out / v_in = {ratio:.5}, {} sub-steps",
+                w.substeps
+            );
+            assert!((work - de).abs() <= 1e-9 * v_in * v_in, "{work} vs {de}");
+            worst = worst.max((ratio - 1.0).abs());
+            // moving away: one piece, no sub-steps
+            let before = w.substeps;
+            let (mut x, mut v) = ([0.5], [-1.0]);
+            assert_eq!(w.drift(&wall, 0, 0.06, &mut x, &mut v, 1e-3), 0.0);
+            assert!(x[0] == 0.5 - 1e-3 && v[0] == -1.0 && w.substeps == before);
+        }
+        assert!(worst < 0.005, "speed changed by {worst}");
+    }
+
     #[test]
     fn far_particles_get_no_ghost() {
         let mut p = Particles::from_seeds(&[seed([0.5, 0.5], [0.0, 0.0])], &[]);

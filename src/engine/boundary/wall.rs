@@ -21,6 +21,13 @@ pub fn wall_repulsion(r: f64, r0: f64, d_coef: f64) -> f64 {
     d_coef * (q4 * q4 * q4 - q4) / r
 }
 
+/// The Courant number of the sub-steps of [`WallRepulsion::drift`]. They cost little (only
+/// the particles within reach of a wall take them, and without neighbours), so they take
+/// a sixth of the default Courant number: a particle striking a wall at 0.3 to 30 times
+/// `sqrt(D)` leaves at its speed within 0.07-0.34 % (0.4-1.0 % with 0.1, 2.6-4.4 % with
+/// 0.3; test `subcycled_drift_bounces_a_particle_at_the_speed_it_came`).
+pub const SUBSTEP_COURANT: f64 = 0.05;
+
 /// The type-I wall force of a run (the function [`wall_repulsion`] on every repelling
 /// plane) with its constants and the step limit it sets.
 ///
@@ -65,6 +72,12 @@ pub struct WallRepulsion {
     /// wall acceleration per axis, m/s^2, as of its last evaluation.
     dt_of: Vec<f64>,
     acc_of: Vec<[f64; 3]>,
+    /// Whether the force is integrated in the drift, sub-cycled ([`Self::drift`]), rather
+    /// than in the rates with the step limit (individual time steps).
+    subcycle: bool,
+    /// Sub-steps taken by [`Self::drift`] so far, and the most in one drift.
+    pub substeps: u64,
+    pub max_substeps: u64,
 }
 
 impl Default for WallRepulsion {
@@ -76,6 +89,9 @@ impl Default for WallRepulsion {
             power: 0.0,
             dt_of: Vec::new(),
             acc_of: Vec::new(),
+            subcycle: false,
+            substeps: 0,
+            max_substeps: 0,
         }
     }
 }
@@ -89,6 +105,18 @@ impl WallRepulsion {
     /// Power of the repulsion at the state of the last application, W/m^(3-d).
     pub fn power(&self) -> f64 {
         self.power
+    }
+
+    /// Whether the force acts in the drift ([`Self::drift`]; set with
+    /// [`Self::set_subcycle`]) rather than in the rates with its step limit.
+    pub fn subcycles(&self) -> bool {
+        self.subcycle
+    }
+
+    /// Puts the force in the drift (`true`: one global step) or in the rates with its step
+    /// limit (`false`, the default: individual time steps, whose drift is not sub-cycled).
+    pub fn set_subcycle(&mut self, on: bool) {
+        self.subcycle = on;
     }
 
     /// The step limit of the last application, s, and the particle that set it
@@ -165,6 +193,11 @@ impl WallRepulsion {
                 })
                 .collect();
         }
+        if self.subcycle {
+            // the force acts in the drift (Self::drift), not in the rates
+            self.power = 0.0;
+            return;
+        }
         let r0 = self.r0;
         for pl in planes.iter().filter(|pl| pl.kind.repels()) {
             for i in (0..n).filter(|&i| active(i)) {
@@ -214,5 +247,112 @@ impl WallRepulsion {
             }
         }
         self.power = power;
+    }
+
+    /// The drift of one real particle (material `mat`, smoothing length `h`, m) over `dt`
+    /// (s) from its half-step velocity `v`, with the wall repulsion integrated in it: the
+    /// inner loop of the multiple-time-step leapfrog (r-RESPA, Tuckerman, Berne & Martyna
+    /// 1992, J. Chem. Phys. 97), in which the SPH forces kick at the outer step and the stiff
+    /// wall force, which depends only on the particle's distance to each wall, is
+    /// integrated by velocity-Verlet sub-steps that resolve it, by the rules of the step
+    /// limit of [`Self::apply`] with the Courant number [`SUBSTEP_COURANT`]. An axis with no
+    /// wall within reach
+    /// of the particle in this step drifts in one piece. `x` and `v` are updated (`v` is
+    /// then the half-step velocity of the closing kick); returns the work of the force on
+    /// the particle, J/kg.
+    pub fn drift<const D: usize>(
+        &mut self,
+        planes: &[Plane],
+        mat: u16,
+        h: f64,
+        x: &mut [f64; D],
+        v: &mut [f64; D],
+        dt: f64,
+    ) -> f64 {
+        let xi = SUBSTEP_COURANT;
+        /// A bound on the sub-steps of one drift (a particle the force cannot stop would
+        /// otherwise take steps without end; it then drifts the rest of the step, and the
+        /// wall check after the drift stops the run if it crossed).
+        const MAX_SUBSTEPS: u64 = 1_000_000;
+        let r0 = self.r0;
+        let mut work = 0.0;
+        for axis in 0..D {
+            let walls = || {
+                planes
+                    .iter()
+                    .filter(move |pl| pl.kind.repels() && pl.axis == axis)
+            };
+            // within reach: inside the range, or able to enter it in this step
+            let reaches = |pl: &Plane| {
+                let r = pl.depth(x[axis]);
+                let toward = if pl.upper { v[axis] } else { -v[axis] };
+                r < r0 || r - r0 <= toward.max(0.0) * dt
+            };
+            if r0 == 0.0 || !walls().any(reaches) {
+                x[axis] += dt * v[axis];
+                continue;
+            }
+            let d_i = self.d_mat.get(mat as usize).copied().unwrap_or(1.0);
+            let acc = |xa: f64| -> f64 {
+                walls()
+                    .map(|pl| {
+                        let a = wall_repulsion(pl.depth(xa), r0, d_i);
+                        if pl.upper {
+                            -a
+                        } else {
+                            a
+                        }
+                    })
+                    .sum()
+            };
+            // the step limit of Self::apply at this state
+            let limit = |xa: f64, va: f64| -> f64 {
+                let mut dt = f64::INFINITY;
+                for pl in walls() {
+                    let r = pl.depth(xa);
+                    if r >= 2.0 * h.max(r0) {
+                        continue;
+                    }
+                    let toward = if pl.upper { va } else { -va };
+                    if toward > 0.0 {
+                        dt = dt.min(xi * ((r - r0).max(0.0) + 0.1 * r.min(r0)) / toward);
+                    }
+                    if r < r0 && r > 0.0 {
+                        let q4 = (r0 / r).powi(4);
+                        let omega = (d_i * (13.0 * q4 * q4 * q4 - 5.0 * q4)).sqrt() / r;
+                        dt = dt.min(2.0 * xi / omega);
+                    }
+                }
+                dt
+            };
+            let (mut xa, mut va) = (x[axis], v[axis]);
+            let v0 = va;
+            let mut a = acc(xa);
+            let mut t = 0.0;
+            let mut k = 0;
+            loop {
+                let rest = dt - t;
+                let step = limit(xa, va).min(rest);
+                if k >= MAX_SUBSTEPS || !(step > 0.0) {
+                    xa += rest * va;
+                    break;
+                }
+                va += 0.5 * step * a;
+                xa += step * va;
+                a = acc(xa);
+                va += 0.5 * step * a;
+                t += step;
+                k += 1;
+                if step == rest {
+                    break;
+                }
+            }
+            self.substeps += k;
+            self.max_substeps = self.max_substeps.max(k);
+            work += 0.5 * (va * va - v0 * v0);
+            x[axis] = xa;
+            v[axis] = va;
+        }
+        work
     }
 }

@@ -194,7 +194,9 @@ const fn grad_stride(d: usize) -> usize {
 }
 
 /// Packs every particle's record ([`stride`]; the weight fields by [`weight_densities`])
-/// and its gradients ([`gradients`]) into `buf`, and returns the two parts.
+/// into `buf`, and its gradients ([`gradients`]) after them, with the geometry of every
+/// pair evaluated once ([`PairGeo`], in the order of [`for_each_pair`]) in `geo`, and
+/// returns the records and the gradients.
 fn prepare<'a, const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
@@ -202,6 +204,7 @@ fn prepare<'a, const D: usize>(
     geo: Option<&GeoFactors>,
     number: &[(f64, bool)],
     buf: &'a mut Vec<f64>,
+    geo_out: &mut Vec<PairGeo>,
 ) -> (&'a [f64], &'a [f64]) {
     let s = stride(D);
     let n = p.len();
@@ -226,8 +229,54 @@ fn prepare<'a, const D: usize>(
             f[GAS] = if prm.is_gas(p.mat[k]) { 1.0 } else { 0.0 };
         });
     weight_densities(p, nl, prm, number, rec);
-    gradients(p, nl, prm, rec, grads);
+    gradients(p, nl, prm, rec, grads, geo_out);
     (rec, grads)
+}
+
+/// The geometry of a pair `i, j`: distance `r` (m), `1/r`, and the pair kernel's
+/// `(1/r) dW_ij/dr` (`grad_i W_ij = (x_i - x_j) g`), the same from both sides.
+#[derive(Debug, Clone, Copy, Default)]
+struct PairGeo {
+    r: f64,
+    inv_r: f64,
+    g: f64,
+}
+
+/// The geometry of the pair of records `ri`, `rj`, and `x_i - x_j`.
+#[inline(always)]
+fn pair_geo<const D: usize>(ri: &[f64], rj: &[f64], prm: &SchemeParams) -> (PairGeo, [f64; D]) {
+    let mut dx = [0.0; D];
+    let mut r2 = 0.0;
+    for k in 0..D {
+        dx[k] = ri[k] - rj[k];
+        r2 += dx[k] * dx[k];
+    }
+    let r = r2.sqrt();
+    let inv_r = 1.0 / r;
+    let (fi, fj) = (&ri[2 * D..], &rj[2 * D..]);
+    let g = grad_pair::<D>(r, inv_r, (fi[H], fi[IH]), (fj[H], fj[IH]), prm.pair_kernel);
+    (PairGeo { r, inv_r, g }, dx)
+}
+
+thread_local! {
+    /// The buffer of [`PairGeo`]s of [`compute_rates`], kept between calls.
+    static PAIR_GEOS: std::cell::RefCell<Vec<PairGeo>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Calls `f(i, j)` for every pair evaluated once: each real particle `i` with each `j` of
+/// its list except the real ones of lower index (whose list holds `i`: the lists are
+/// symmetric between real particles), in index order.
+#[inline(always)]
+fn for_each_pair(nl: &NeighbourList, n_real: usize, mut f: impl FnMut(usize, usize)) {
+    for i in 0..n_real {
+        for &j in nl.of(i) {
+            let j = j as usize;
+            if j < n_real && j < i {
+                continue; // evaluated from j
+            }
+            f(i, j);
+        }
+    }
 }
 
 /// Per-particle gradients for the reconstruction, packed in `out` ([`grad_stride`] per
@@ -236,64 +285,65 @@ fn prepare<'a, const D: usize>(
 /// reaches across an interface), from the records `rec` ([`prepare`]). The SPH gradient
 /// `grad f_i = sum_j (m_j/rho_j) (f_j - f_i) grad_i W_ij` (eq. (11) of the paper with the
 /// difference form, exact for constant `f`), with planar densities in quasi-1D geometry,
-/// corrected by the kernel's moment matrix.
+/// corrected by the kernel's moment matrix. Each pair is visited once ([`for_each_pair`]),
+/// its geometry kept in `geo` for the pair loop, and its terms given to both particles
+/// (`(f_j - f_i)(x_i - x_j)` is the same from both sides); one thread, in index order, so
+/// that the sums do not depend on the thread count.
 fn gradients<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     prm: &SchemeParams,
     rec: &[f64],
     out: &mut [f64],
+    geo: &mut Vec<PairGeo>,
 ) {
-    let (s, stride) = (stride(D), grad_stride(D));
-    if prm.limiter == Limiter::None {
+    let (s, gs) = (stride(D), grad_stride(D));
+    let n = p.n_real;
+    let limited = prm.limiter != Limiter::None;
+    // the kernel's moment matrices M = -sum_j V_j dx dx^T g (exact gradients of linear
+    // fields: grad f = M^-1 sum_j V_j (f_j - f_i) grad_i W_ij, Bonet & Lok 1999), which
+    // also hold where the kernel is cut by an interface or a free surface
+    let mut mm = vec![[[0.0; D]; D]; if limited { n } else { 0 }];
+    geo.clear();
+    for_each_pair(nl, n, |i, j| {
+        let ri = &rec[i * s..(i + 1) * s];
+        let rj = &rec[j * s..(j + 1) * s];
+        let (pg, dx) = pair_geo::<D>(ri, rj, prm);
+        geo.push(pg);
+        let (fi, fj) = (&ri[2 * D..], &rj[2 * D..]);
+        if !limited || fj[MAT] != fi[MAT] || pg.r == 0.0 {
+            return;
+        }
+        let dp = fj[P] - fi[P];
+        let dv: [f64; D] = std::array::from_fn(|a| rj[D + a] - ri[D + a]);
+        // i's terms with j's volume, then j's with i's (both signs flip)
+        let sides: [(usize, f64); 2] = [(i, fj[M] / fj[RHO] * pg.g), (j, fi[M] / fi[RHO] * pg.g)];
+        for (k, w) in sides {
+            if k >= n {
+                break; // a ghost or fixed partner: its gradient is not summed
+            }
+            let g = &mut out[k * gs..(k + 1) * gs];
+            for a in 0..D {
+                g[a] += w * dp * dx[a];
+                for b in 0..D {
+                    mm[k][a][b] -= w * dx[a] * dx[b];
+                    g[D + a * D + b] += w * dv[a] * dx[b];
+                }
+            }
+        }
+    });
+    if !limited {
         return;
     }
-    out[..p.n_real * stride]
-        .par_chunks_mut(stride)
+    out[..n * gs]
+        .par_chunks_mut(gs)
+        .zip(mm.par_iter_mut())
         .with_min_len(128)
-        .enumerate()
-        .for_each(|(i, g)| {
-            let ri = &rec[i * s..(i + 1) * s];
-            let fi = &ri[2 * D..];
-            let (hi, ihi, pi, mati) = (fi[H], fi[IH], fi[P], fi[MAT]);
-            // the kernel's moment matrix M = -sum_j V_j dx dx^T g (exact gradients of linear
-            // fields: grad f = M^-1 sum_j V_j (f_j - f_i) grad_i W_ij, Bonet & Lok 1999), which
-            // also holds where the kernel is cut by an interface or a free surface
-            let mut mm = [[0.0; D]; D];
-            for &j in nl.of(i) {
-                let j = j as usize;
-                let rj = &rec[j * s..(j + 1) * s];
-                let fj = &rj[2 * D..];
-                if fj[MAT] != mati {
-                    continue;
-                }
-                let mut dx = [0.0; D];
-                let mut r2 = 0.0;
-                for k in 0..D {
-                    dx[k] = ri[k] - rj[k];
-                    r2 += dx[k] * dx[k];
-                }
-                let r = r2.sqrt();
-                let gw = grad_pair::<D>(r, 1.0 / r, (hi, ihi), (fj[H], fj[IH]), prm.pair_kernel);
-                let w = fj[M] / fj[RHO] * gw; // grad_i W_ij = dx * gw
-                let dp = fj[P] - pi;
-                for k in 0..D {
-                    g[k] += w * dp * dx[k];
-                    for l in 0..D {
-                        mm[k][l] -= w * dx[k] * dx[l];
-                    }
-                }
-                for a in 0..D {
-                    let dv = rj[D + a] - ri[D + a];
-                    for k in 0..D {
-                        g[D + a * D + k] += w * dv * dx[k];
-                    }
-                }
-            }
-            for (k, row) in mm.iter_mut().enumerate() {
+        .for_each(|(g, m)| {
+            for (k, row) in m.iter_mut().enumerate() {
                 row[k] += GRADIENT_REGULARISATION;
             }
-            match invert(mm) {
+            match invert(*m) {
                 Some(inv) => {
                     for row in 0..=D {
                         // row 0: grad p; rows 1..=D: grad v_a (each a D-vector)
@@ -421,25 +471,24 @@ pub fn compute_rates<const D: usize>(
     scratch: &mut Vec<f64>,
     out: &mut Vec<Rates<D>>,
 ) {
-    let (rec, grads) = prepare(p, nl, prm, geo, number, scratch);
+    // the pair geometry's buffer is kept between calls (one per thread)
+    let mut pair_geos = PAIR_GEOS.with(|b| std::mem::take(&mut *b.borrow_mut()));
+    let (rec, grads) = prepare(p, nl, prm, geo, number, scratch, &mut pair_geos);
     let n = p.n_real;
     let mut sums = vec![Sums::<D>::default(); n];
-    for i in 0..n {
-        for &j in nl.of(i) {
-            let j = j as usize;
-            let both = j < n;
-            if both && j < i {
-                continue; // evaluated from j
-            }
-            let Some(t) = pair_terms::<D>(i, j, rec, grads, prm) else {
-                continue;
-            };
-            sums[i].add(&t, rec[j * stride(D) + 2 * D + M], t.rho_j, 1.0);
-            if both {
-                sums[j].add(&t, rec[i * stride(D) + 2 * D + M], t.rho_i, -1.0);
-            }
+    let mut k = 0;
+    for_each_pair(nl, n, |i, j| {
+        let pg = &pair_geos[k];
+        k += 1;
+        let Some(t) = pair_terms::<D>(i, j, pg, rec, grads, prm) else {
+            return;
+        };
+        sums[i].add(&t, rec[j * stride(D) + 2 * D + M], t.rho_j, 1.0);
+        if j < n {
+            sums[j].add(&t, rec[i * stride(D) + 2 * D + M], t.rho_i, -1.0);
         }
-    }
+    });
+    PAIR_GEOS.with(|b| *b.borrow_mut() = pair_geos);
     out.resize(n, Rates::default());
     for (i, (r, s)) in out.iter_mut().zip(&sums).enumerate() {
         *r = s.rates(i, p, geo);
@@ -548,6 +597,7 @@ struct PairTerms<const D: usize> {
 fn pair_terms<const D: usize>(
     i: usize,
     j: usize,
+    pg: &PairGeo,
     rec: &[f64],
     grads: &[f64],
     prm: &SchemeParams,
@@ -556,17 +606,11 @@ fn pair_terms<const D: usize>(
     let ri = &rec[i * s..(i + 1) * s];
     let rj = &rec[j * s..(j + 1) * s];
     let (fi, fj) = (&ri[2 * D..], &rj[2 * D..]);
-    let mut d = [0.0; D]; // x_j - x_i
-    let mut r2 = 0.0;
-    for k in 0..D {
-        d[k] = rj[k] - ri[k];
-        r2 += d[k] * d[k];
-    }
-    if r2 == 0.0 {
+    if pg.r == 0.0 {
         return None;
     }
-    let r = r2.sqrt();
-    let inv_r = 1.0 / r;
+    let (r, inv_r) = (pg.r, pg.inv_r);
+    let d: [f64; D] = std::array::from_fn(|k| rj[k] - ri[k]); // x_j - x_i
     let mut e = [0.0; D];
     let (mut ui, mut uj, mut v2) = (0.0, 0.0, 0.0);
     for k in 0..D {
@@ -577,7 +621,7 @@ fn pair_terms<const D: usize>(
         v2 += w * w;
     }
     // grad_i W_ij = (x_i - x_j) g = |dW/dr| e, with |dW/dr| = -r g
-    let gw = -r * grad_pair::<D>(r, inv_r, (fi[H], fi[IH]), (fj[H], fj[IH]), prm.pair_kernel);
+    let gw = -r * pg.g;
     let (pi, pj) = (fi[P], fj[P]);
     let same = fi[MAT] == fj[MAT];
     let gi = &grads[i * gs..(i + 1) * gs];
@@ -898,13 +942,16 @@ mod tests {
         for_each_limiter(&p, |limiter, prm, out| {
             let nl = neighbours(&p, 2.0 * p.h.iter().cloned().fold(0.0, f64::max));
             let mut buf = Vec::new();
-            let (rec, grads) = prepare(&p, &nl, prm, None, &[], &mut buf);
+            let (rec, grads) = prepare(&p, &nl, prm, None, &[], &mut buf, &mut Vec::new());
             let mut checked = 0;
             for i in 0..p.n_real {
                 let mut s = Sums::<3>::default();
                 for &j in nl.of(i) {
                     let j = j as usize;
-                    if let Some(t) = pair_terms::<3>(i, j, rec, grads, prm) {
+                    let st = stride(3);
+                    let (ri, rj) = (&rec[i * st..(i + 1) * st], &rec[j * st..(j + 1) * st]);
+                    let (pg, _) = pair_geo::<3>(ri, rj, prm);
+                    if let Some(t) = pair_terms::<3>(i, j, &pg, rec, grads, prm) {
                         s.add(&t, p.m[j], t.rho_j, 1.0);
                     }
                 }
