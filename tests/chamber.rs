@@ -59,7 +59,7 @@ fn arrival(s: &Summary, k: usize) -> f64 {
 }
 
 #[test]
-#[ignore = "long verification suite, run by .ci/run (three 40 x 40 chamber runs; with the next test 143 s on 2026-12-15, night)"]
+#[ignore = "long verification suite, run by .ci/run (three 40 x 40 chamber runs; with the next test 44 s on 2026-12-15, evening, the wall force sub-cycled)"]
 fn water_mitigates_the_blast_in_the_chamber() {
     let (air, water) = runs();
     // the measurements first, so that a failing run still shows them
