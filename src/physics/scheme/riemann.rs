@@ -933,6 +933,76 @@ mod tests {
         }
     }
 
+    /// The gradients of a linear field (`p = p0 + a . x`, `v = B x`), visited once per pair
+    /// and given to both particles, equal the per-particle sums over each whole list
+    /// computed here by brute force: `(M + lambda I)^-1 M a` with the kernel's moment matrix
+    /// `M` over the particle's own material (exact, `a`, where `lambda` is zero), for a
+    /// random two-material cloud of 1000:1 masses and densities.
+    #[test]
+    fn gradients_visited_once_equal_the_brute_force_sums_on_a_linear_field() {
+        let mut p = random_particles(300, 99);
+        let a = [3.0, -2.0, 0.5];
+        let b = [[0.1, 0.2, -0.3], [0.0, -0.4, 0.7], [0.25, 0.5, 0.0]];
+        for k in 0..p.len() {
+            p.p[k] = 10.0 + dot(&a, &p.x[k]);
+            p.v[k] = std::array::from_fn(|r| dot(&b[r], &p.x[k]));
+        }
+        let nl = neighbours(&p, 2.0 * p.h.iter().cloned().fold(0.0, f64::max));
+        let prm = SchemeParams {
+            gas_mask: 0b01,
+            ..Default::default()
+        };
+        let mut buf = Vec::new();
+        let (_, grads) = prepare(&p, &nl, &prm, None, &[], &mut buf, &mut Vec::new());
+        let gs = grad_stride(3);
+        let mut checked = 0;
+        for i in 0..p.n_real {
+            let mut m = [[0.0; 3]; 3];
+            for &j in nl.of(i) {
+                let j = j as usize;
+                if p.mat[j] != p.mat[i] {
+                    continue;
+                }
+                let dx: [f64; 3] = std::array::from_fn(|k| p.x[i][k] - p.x[j][k]);
+                let r = dot(&dx, &dx).sqrt();
+                let g =
+                    super::super::pair_grad::<3>(r, 1.0 / p.h[i], p.h[i], p.h[j], prm.pair_kernel);
+                let vol = p.m[j] / p.rho[j];
+                for k in 0..3 {
+                    for l in 0..3 {
+                        m[k][l] -= vol * g * dx[k] * dx[l];
+                    }
+                }
+            }
+            let mut reg = m;
+            for (k, row) in reg.iter_mut().enumerate() {
+                row[k] += GRADIENT_REGULARISATION;
+            }
+            let Some(inv) = invert(reg) else { continue };
+            // the expected gradient of any linear f with gradient c: (M + lambda I)^-1 M c
+            let expect = |c: [f64; 3]| -> [f64; 3] {
+                let mc: [f64; 3] = std::array::from_fn(|k| dot(&m[k], &c));
+                std::array::from_fn(|k| dot(&inv[k], &mc))
+            };
+            let got = &grads[i * gs..(i + 1) * gs];
+            let mut pairs = vec![(expect(a), &got[..3])];
+            for (row, br) in b.iter().enumerate() {
+                pairs.push((expect(*br), &got[3 + 3 * row..6 + 3 * row]));
+            }
+            for (want, got) in pairs {
+                let scale = want.iter().map(|x| x.abs()).fold(1e-3, f64::max);
+                for k in 0..3 {
+                    assert!(
+                        (got[k] - want[k]).abs() <= 1e-9 * scale,
+                        "particle {i}: {got:?} vs {want:?}"
+                    );
+                }
+            }
+            checked += 1;
+        }
+        assert!(checked > 200, "{checked} particles");
+    }
+
     /// Each pair evaluated once and given to both particles equals every pair evaluated
     /// from both sides (a brute-force sum per particle over its whole list), with every
     /// limiter, on a random two-material state of 1000:1 masses and densities.
