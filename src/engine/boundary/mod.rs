@@ -610,6 +610,35 @@ mod tests {
         assert!((w.power() + 2.0 * a).abs() < 1e-9 * a);
     }
 
+    /// The lower wall `x = 0` of the strike tests.
+    const LOWER_WALL_X: Plane = Plane {
+        axis: 0,
+        pos: 0.0,
+        upper: false,
+        kind: FaceKind::Wall,
+    };
+
+    /// One particle at 0.015 m from the wall `x = 0` moving towards it at `v_in` (m/s),
+    /// outside the range (0.01 m, `h/6`), with the sound speed that fixes `D = 1e4
+    /// m^2/s^2` at the wall's first application.
+    fn striking_particle(v_in: f64) -> Particles<1> {
+        let mut p = Particles::from_seeds(
+            &[Seed {
+                x: [0.015],
+                v: [-v_in],
+                m: 1.0,
+                rho: 1.0,
+                e: 0.0,
+                h: 0.06,
+                mat: 0,
+                t_burn: f64::INFINITY,
+            }],
+            &[],
+        );
+        p.c[0] = 100.0;
+        p
+    }
+
     /// A particle striking a wall and thrown back by the repulsion alone (no pressure: no
     /// sound speed, no neighbours), integrated by the leapfrog with the repulsion's own
     /// step limit: the force is conservative, so it leaves at the speed it came, within
@@ -618,28 +647,10 @@ mod tests {
     /// 7.74).
     #[test]
     fn particle_bounces_off_a_wall_at_the_speed_it_came() {
-        let wall = [Plane {
-            axis: 0,
-            pos: 0.0,
-            upper: false,
-            kind: FaceKind::Wall,
-        }];
+        let wall = [LOWER_WALL_X];
         let mut worst: f64 = 0.0;
         for v_in in [30.0, 100.0, 300.0] {
-            let mut p = Particles::from_seeds(
-                &[Seed {
-                    x: [0.015],
-                    v: [-v_in],
-                    m: 1.0,
-                    rho: 1.0,
-                    e: 0.0,
-                    h: 0.06,
-                    mat: 0,
-                    t_burn: f64::INFINITY,
-                }],
-                &[],
-            );
-            p.c[0] = 100.0; // D = 1e4 m^2/s^2, fixed at the first application
+            let mut p = striking_particle(v_in);
             let mut w = WallRepulsion::default();
             let mut rates = vec![crate::physics::scheme::Rates::<1>::default()];
             w.apply(&wall, &p, &[], 0.3, &mut rates, |_| true);
@@ -666,33 +677,15 @@ mod tests {
     /// `WallRepulsion::drift`), in outer steps far longer than the bounce (1 ms, the
     /// particle crossing the 0.01 m range in 0.03-0.3 ms): the particle still leaves at
     /// the speed it came, within 0.5 % up to 30 times `sqrt(D)` (measured: 1.00067,
-    /// 1.00168, 1.00256, 1.00341 at 0.3, 1, 3 and 30 times, in 77-208 sub-steps); the work recorded is the change of its
-    /// kinetic energy; a particle moving away from the wall or out of reach drifts in one
-    /// piece.
+    /// 1.00168, 1.00256, 1.00341 at 0.3, 1, 3 and 30 times, in 77-208 sub-steps); the work
+    /// recorded is the change of its kinetic energy; a particle moving away from the wall
+    /// or out of reach drifts in one piece.
     #[test]
     fn subcycled_drift_bounces_a_particle_at_the_speed_it_came() {
-        let wall = [Plane {
-            axis: 0,
-            pos: 0.0,
-            upper: false,
-            kind: FaceKind::Wall,
-        }];
+        let wall = [LOWER_WALL_X];
         let mut worst: f64 = 0.0;
         for v_in in [30.0, 100.0, 300.0, 3000.0] {
-            let mut p = Particles::from_seeds(
-                &[Seed {
-                    x: [0.015],
-                    v: [-v_in],
-                    m: 1.0,
-                    rho: 1.0,
-                    e: 0.0,
-                    h: 0.06,
-                    mat: 0,
-                    t_burn: f64::INFINITY,
-                }],
-                &[],
-            );
-            p.c[0] = 100.0; // D = 1e4 m^2/s^2, fixed at the first application
+            let p = striking_particle(v_in);
             let mut w = WallRepulsion::default();
             w.set_subcycle(true);
             let mut rates = vec![crate::physics::scheme::Rates::<1>::default()];
