@@ -21,6 +21,29 @@ pub fn wall_repulsion(r: f64, r0: f64, d_coef: f64) -> f64 {
     d_coef * (q4 * q4 * q4 - q4) / r
 }
 
+/// The step that resolves the repulsion for a particle at depth `r` (m) from a wall,
+/// moving towards it at `toward` (m/s; not positive: away), with the force's range `r0`,
+/// constant `d` and the Courant number `xi` (infinite where nothing limits it): an
+/// approaching particle moves at most a fraction `xi` of its distance to the onset plus a
+/// tenth of the range (so that it gets there), and inside the range at most `xi` of a
+/// tenth of its depth (the stiffness grows as `r^-14`, so a step must not carry it much
+/// deeper); inside the range also `omega dt <= 2 xi` for a small oscillation at its
+/// depth, `omega^2 = |da/dr| = d (13 q^12 - 5 q^4)/r^2`, `q = r0/r`. The step limit of
+/// [`WallRepulsion::apply`] and the sub-steps of [`WallRepulsion::drift`].
+#[inline]
+fn step_rule(r: f64, r0: f64, toward: f64, d: f64, xi: f64) -> f64 {
+    let mut dt = f64::INFINITY;
+    if toward > 0.0 {
+        dt = xi * ((r - r0).max(0.0) + 0.1 * r.min(r0)) / toward;
+    }
+    if r < r0 && r > 0.0 {
+        let q4 = (r0 / r).powi(4);
+        let omega = (d * (13.0 * q4 * q4 * q4 - 5.0 * q4)).sqrt() / r;
+        dt = dt.min(2.0 * xi / omega);
+    }
+    dt
+}
+
 /// The Courant number of the sub-steps of [`WallRepulsion::drift`]. They cost little (only
 /// the particles within reach of a wall take them, and without neighbours), so they take
 /// a sixth of the default Courant number: a particle striking a wall at 0.3 to 30 times
@@ -214,22 +237,9 @@ impl WallRepulsion {
                 } else {
                     -p.v[i][pl.axis]
                 };
-                if toward > 0.0 {
-                    // outside the range: a fraction xi of the distance to the onset plus a
-                    // tenth of the range (so that the particle gets there); inside: a
-                    // fraction xi of a tenth of its depth (the force's stiffness grows as
-                    // r^-14, so a step must not carry the particle much deeper)
-                    let dt = xi * ((r - r0).max(0.0) + 0.1 * r.min(r0)) / toward;
-                    self.dt_of[i] = self.dt_of[i].min(dt);
-                }
+                self.dt_of[i] = self.dt_of[i].min(step_rule(r, r0, toward, d_i, xi));
                 let a = wall_repulsion(r, r0, d_i);
                 if a != 0.0 {
-                    // and resolve the repulsion itself: omega dt <= 2 xi for a small
-                    // oscillation at this depth, omega^2 = |da/dr|
-                    let q4 = (r0 / r).powi(4);
-                    let omega = (d_i * (13.0 * q4 * q4 * q4 - 5.0 * q4)).sqrt() / r;
-                    let dt = 2.0 * xi / omega;
-                    self.dt_of[i] = self.dt_of[i].min(dt);
                     // the force points into the fluid
                     let an = if pl.upper { -a } else { a };
                     rates[i].dv[pl.axis] += an;
@@ -255,9 +265,8 @@ impl WallRepulsion {
     /// 1992, J. Chem. Phys. 97), in which the SPH forces kick at the outer step and the stiff
     /// wall force, which depends only on the particle's distance to each wall, is
     /// integrated by velocity-Verlet sub-steps that resolve it, by the rules of the step
-    /// limit of [`Self::apply`] with the Courant number [`SUBSTEP_COURANT`]. An axis with no
-    /// wall within reach
-    /// of the particle in this step drifts in one piece. `x` and `v` are updated (`v` is
+    /// limit ([`step_rule`]) with the Courant number [`SUBSTEP_COURANT`]. An axis with no
+    /// wall within reach of the particle in this step drifts in one piece. `x` and `v` are updated (`v` is
     /// then the half-step velocity of the closing kick); returns the work of the force on
     /// the particle, J/kg.
     pub fn drift<const D: usize>(
@@ -314,14 +323,7 @@ impl WallRepulsion {
                         continue;
                     }
                     let toward = if pl.upper { va } else { -va };
-                    if toward > 0.0 {
-                        dt = dt.min(xi * ((r - r0).max(0.0) + 0.1 * r.min(r0)) / toward);
-                    }
-                    if r < r0 && r > 0.0 {
-                        let q4 = (r0 / r).powi(4);
-                        let omega = (d_i * (13.0 * q4 * q4 * q4 - 5.0 * q4)).sqrt() / r;
-                        dt = dt.min(2.0 * xi / omega);
-                    }
+                    dt = dt.min(step_rule(r, r0, toward, d_i, xi));
                 }
                 dt
             };
