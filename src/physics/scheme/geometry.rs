@@ -56,17 +56,52 @@ impl GeoFactors<'_> {
     /// Turns the planar SPH rates of particle `i` (sums with planar densities) into the
     /// quasi-1D ones: `Dv/Dt = g (planar)`, `De/Dt = g (planar) - n p v/(rho r)`,
     /// `Drho/Dt = (planar)/g - n rho v/r`, `div v += n v/r` (docs/equations.md). Shared by
-    /// every scheme.
+    /// every scheme. `hoop`, where a scheme gives it, replaces the energy source
+    /// `-n p v/(rho r)` by that scheme's pair form of it (J/kg/s), which makes the total
+    /// energy exact ([`GeoFactors::hoop_weight`]).
     #[inline(always)]
-    pub fn add_sources<const D: usize>(&self, i: usize, p: &Particles<D>, acc: &mut Rates<D>) {
+    pub fn add_sources<const D: usize>(
+        &self,
+        i: usize,
+        p: &Particles<D>,
+        acc: &mut Rates<D>,
+        hoop: Option<f64>,
+    ) {
         let gi = self.g[i];
         let r = p.x[i][0];
         let vr_over_r = if r > 0.0 { p.v[i][0] / r } else { 0.0 };
         for k in 0..D {
             acc.dv[k] *= gi;
         }
-        acc.de = gi * acc.de - self.n * p.p[i] / p.rho[i] * vr_over_r;
+        acc.de = gi * acc.de
+            + hoop.unwrap_or_else(|| -self.n * p.p[i] / p.rho[i] * vr_over_r);
         acc.drho = acc.drho / gi - self.n * p.rho[i] * vr_over_r;
         acc.divv += self.n * vr_over_r;
+    }
+
+    /// The shell measure up to its constant, `|x|^n` (so `A_i - A_j` of a pair, over the
+    /// initial measure `A0_i = A_i / g_i`, is `(|x_i|^n - |x_j|^n) g_i / |x_i|^n`).
+    #[inline(always)]
+    pub fn area(&self, x: f64) -> f64 {
+        let r = x.abs();
+        if self.n == 2.0 {
+            r * r
+        } else if self.n == 1.0 {
+            r
+        } else {
+            r.powf(self.n)
+        }
+    }
+
+    /// `g_i / |x_i|^n = 1 / |x0_i|^n`: the factor that turns a sum of `(A_i - A_j)` terms
+    /// into one per unit initial measure of particle `i` (0 for a particle at the axis).
+    #[inline(always)]
+    pub fn hoop_weight(&self, i: usize, x: f64) -> f64 {
+        let a = self.area(x);
+        if a > 0.0 {
+            self.g[i] / a
+        } else {
+            0.0
+        }
     }
 }

@@ -340,7 +340,7 @@ fn rates_of<const D: usize>(
     acc.dln_rho_planar = acc.drho / rhoi;
     if let Some(g) = geo {
         // geometric source terms (docs/equations.md)
-        g.add_sources(i, p, &mut acc);
+        g.add_sources(i, p, &mut acc, None);
     }
     acc
 }

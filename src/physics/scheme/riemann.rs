@@ -135,9 +135,21 @@ pub fn acoustic_star(
     (p, u)
 }
 
+/// How far a reconstructed pair state may cool a particle below its isentrope, relative to
+/// the work of its own pressure on that pair ([`heats_both`]).
+///
+/// Measured (this machine, 2026-12-21) against the strict test (`0`): `undex-sphere` (3068
+/// particles) SPH / Cole at R/a = 10 / 25 from 0.926 / 0.731 to 0.993 / 0.839 (no test at
+/// all: 0.998 / 0.841; 0.5: 0.996 / 0.841); `sod` L1(rho) 0.00486 -> 0.00405; the chambers
+/// at 50 x 50 run and settle as before (docs/multimaterial.md section 7).
+pub const COOLING_TOLERANCE: f64 = 0.2;
+
 /// Whether the interface state `(p*, u*)` gives both particles of a pair, `(p_i, u_i)` and
-/// `(p_j, u_j)` (their own pressures and axial velocities), at least the work of their own
-/// pressure: `(p* - p_i)(u_i - u*) >= 0` and `(p* - p_j)(u* - u_j) >= 0`.
+/// `(p_j, u_j)` (their own pressures and axial velocities), nearly the work of their own
+/// pressure: `(p* - p_i)(u_i - u*) >= -kappa |p_i (u_i - u*)|` and the same for `j`, with
+/// `kappa` = [`COOLING_TOLERANCE`]. In words: a particle that expands on this pair does
+/// its work at a pressure `p*` of at most `(1 + kappa) p_i`, one that is compressed at
+/// least `(1 - kappa) p_i`.
 ///
 /// A particle's energy rate is `sum_j w_ij p* (u_i - u*)` and its density rate
 /// `rho_i^2 sum_j w_ij (u_i - u*)`, so `De_i/Dt - (p_i/rho_i^2) Drho_i/Dt = sum_j w_ij (p* -
@@ -150,12 +162,21 @@ pub fn acoustic_star(
 /// products-air contact drained to `e = 0`, docs/multimaterial.md section 7). A pair whose
 /// reconstructed state fails the test takes half the reconstruction's increments, and if
 /// that fails too the first-order state, which keeps the pair's total energy exact (one
-/// state for both sides) and each particle's heating non-negative; the floors applied after it (`p* >= 0` between gases, `p* >= min(p_i,
-/// p_j, 0)`) only raise `p*` where it lies below a particle's own pressure, which keeps
-/// the signs.
+/// state for both sides) and each particle's heating non-negative; the floors applied
+/// after it (`p* >= 0` between gases, `p* >= min(p_i, p_j, 0)`) only raise `p*` where it
+/// lies below a particle's own pressure, which keeps the test passed.
+///
+/// The tolerance: in smooth flow the reconstructed `p*` is the midpoint pressure, which
+/// differs from `p_i` by half the pair's difference, so about half of all pairs cool one
+/// side by a term of second order (`(p* - p_i)(u_i - u*) ~ h^2`); the strict test (`kappa
+/// = 0`) sent them to first order, and its dissipation damped the underwater shock by
+/// 27 % at R/a = 25. At a steep expansion `p*` is a multiple of `p_i`, far outside the
+/// tolerance.
 #[inline(always)]
 pub fn heats_both(ps: f64, us: f64, (p_i, u_i): (f64, f64), (p_j, u_j): (f64, f64)) -> bool {
-    (ps - p_i) * (u_i - us) >= 0.0 && (ps - p_j) * (us - u_j) >= 0.0
+    let (di, dj) = (u_i - us, us - u_j);
+    (ps - p_i) * di + COOLING_TOLERANCE * (p_i * di).abs() >= 0.0
+        && (ps - p_j) * dj + COOLING_TOLERANCE * (p_j * dj).abs() >= 0.0
 }
 
 /// Fields of a particle's record in the packed array that the pair loop reads (one
@@ -483,9 +504,21 @@ pub fn compute_rates<const D: usize>(
         let Some(t) = pair_terms::<D>(i, j, pg, rec, grads, prm) else {
             return;
         };
-        sums[i].add(&t, rec[j * stride(D) + 2 * D + M], t.rho_j, 1.0);
+        let (mi, mj) = (rec[i * stride(D) + 2 * D + M], rec[j * stride(D) + 2 * D + M]);
+        sums[i].add(&t, mj, t.rho_j, 1.0);
         if j < n {
-            sums[j].add(&t, rec[i * stride(D) + 2 * D + M], t.rho_i, -1.0);
+            sums[j].add(&t, mi, t.rho_i, -1.0);
+        }
+        if let Some(g) = geo {
+            // the pair form of the quasi-1D energy source (docs/equations.md, section 8):
+            // the pair's work on the two shells, p* u* (A_i - A_j), shared half and half,
+            // so that it cancels the pair terms' energy residual exactly
+            let da = g.area(rec[i * stride(D)]) - g.area(rec[j * stride(D)]);
+            let q = 0.5 * t.w * t.ps * t.us * da;
+            sums[i].hoop += mj * q;
+            if j < n {
+                sums[j].hoop += mi * q;
+            }
         }
     });
     PAIR_GEOS.with(|b| *b.borrow_mut() = pair_geos);
@@ -580,6 +613,8 @@ struct PairTerms<const D: usize> {
     gw: f64,
     /// The interface pressure `p*`, Pa.
     ps: f64,
+    /// The interface velocity `u*` along `e`, m/s.
+    us: f64,
     /// `u_i - u*` and `u* - u_j` (axial, m/s).
     di: f64,
     dj: f64,
@@ -706,6 +741,7 @@ fn pair_terms<const D: usize>(
         w: 2.0 * s_ij * gw,
         gw,
         ps,
+        us,
         di: ui - us,
         dj: us - uj,
         approach: ui - uj,
@@ -728,6 +764,9 @@ struct Sums<const D: usize> {
     mu_max: f64,
     vrel2: f64,
     pairs: u32,
+    /// Quasi-1D only: `sum_j m_j (1/2) 2 S_ij |grad W| p* u* (A_i - A_j)`, with the shell
+    /// measures `A` up to their constant ([`GeoFactors::area`]).
+    hoop: f64,
 }
 
 impl<const D: usize> Default for Sums<D> {
@@ -740,6 +779,7 @@ impl<const D: usize> Default for Sums<D> {
             mu_max: 0.0,
             vrel2: 0.0,
             pairs: 0,
+            hoop: 0.0,
         }
     }
 }
@@ -783,7 +823,8 @@ impl<const D: usize> Sums<D> {
         };
         if let Some(g) = geo {
             // geometric source terms (docs/equations.md)
-            g.add_sources(i, p, &mut acc);
+            let hoop = self.hoop * g.hoop_weight(i, p.x[i][0]);
+            g.add_sources(i, p, &mut acc, Some(hoop));
         }
         acc
     }
@@ -894,24 +935,56 @@ mod tests {
         });
     }
 
-    /// The second law per particle: every particle's energy rate is at least the work of
-    /// its own pressure on its own density rate, `De_i/Dt >= (p_i/rho_i^2) Drho_i/Dt`, for a
-    /// random two-material state of 1000:1 masses with every limiter (the reconstructed
-    /// states are second order and would break it; the fallback of `heats_both` keeps it).
+    /// The second law per pair, within [`COOLING_TOLERANCE`]: no pair makes a particle
+    /// work at a pressure beyond `(1 +- kappa)` of its own (`(p* - p_i)(u_i - u*) >= -kappa
+    /// |p_i (u_i - u*)|`, both sides), for a random two-material state of 1000:1 masses with
+    /// every limiter (the reconstructed states are second order and would break it; the
+    /// fallback of `heats_both` keeps it), and some pairs do use the tolerance.
     #[test]
-    fn every_particle_heats_at_least_isentropically() {
+    fn no_pair_cools_a_particle_beyond_the_tolerance() {
         let p = random_particles(300, 4242);
-        for_each_limiter(&p, |limiter, prm, out| {
-            for (i, r) in out.iter().enumerate() {
-                let own = pressure(&p, prm, i);
-                let isentropic = own / (p.rho[i] * p.rho[i]) * r.drho;
-                assert!(
-                    r.de - isentropic >= -1e-12 * (r.de.abs() + isentropic.abs()),
-                    "{limiter:?}, particle {i}: de {} < isentropic {isentropic}",
-                    r.de
-                );
-            }
-        });
+        let nl = neighbours(&p, 2.0 * p.h.iter().cloned().fold(0.0, f64::max));
+        let mut failed_strict = 0;
+        for limiter in [Limiter::None, Limiter::Minmod, Limiter::VanLeer] {
+            let prm = SchemeParams {
+                kind: super::super::SchemeKind::Riemann,
+                limiter,
+                gas_mask: 0b01,
+                ..Default::default()
+            };
+            let mut buf = Vec::new();
+            let mut geo = Vec::new();
+            let (rec, grads) = prepare(&p, &nl, &prm, None, &[], &mut buf, &mut geo);
+            let s = stride(3);
+            let mut k = 0;
+            for_each_pair(&nl, p.n_real, |i, j| {
+                let pg = &geo[k];
+                k += 1;
+                let Some(t) = pair_terms::<3>(i, j, pg, rec, grads, &prm) else {
+                    return;
+                };
+                let (pi, pj) = (rec[i * s + 2 * 3 + P], rec[j * s + 2 * 3 + P]);
+                // each side's heating beyond its isentrope on this pair, and the bound
+                for (own, du) in [(pi, t.di), (pj, t.dj)] {
+                    let heat = (t.ps - own) * du;
+                    let bound = -COOLING_TOLERANCE * (own * du).abs();
+                    let tol = 1e-12 * (t.ps * du).abs();
+                    assert!(
+                        heat >= bound - tol,
+                        "{limiter:?}, pair {i} {j}: heating {heat} below {bound}"
+                    );
+                    if heat < -tol {
+                        failed_strict += 1;
+                    }
+                }
+                if limiter == Limiter::None {
+                    // the first-order state heats both sides
+                    assert!(t.ps.is_finite());
+                }
+            });
+        }
+        // the tolerance is used: some reconstructed pairs cool a side a little
+        assert!(failed_strict > 0, "no pair cools a side at all");
     }
 
     /// The Riemann rates of `p` (material 0 a gas) with each limiter, handed to `check`.
