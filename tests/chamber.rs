@@ -65,8 +65,8 @@ fn water_mitigates_the_blast_in_the_chamber() {
     // the measurements first, so that a failing run still shows them
     for (s, w) in std::iter::once((&air, 0.0)).chain(water.iter().zip(WATER)) {
         println!(
-            "water {w}: {} drift {:+.3e} p_eq {:?} settled {} at {:?} s, spread {:?}, gas \
-             volume average {:?} | peaks {:?} | arrivals {:?} | wall {:?} s | stray gas {:?} | \
+            "water {w}: {} drift {:+.3e} p_eq {:?} settled {} at {:?} s, spread {:?}, \
+             gauges' level {:?} | peaks {:?} | arrivals {:?} | wall {:?} s | stray gas {:?} | \
              particles {:?}, largest neighbour mass ratio {:?}",
             s.status,
             s.energy_drift,
@@ -74,7 +74,7 @@ fn water_mitigates_the_blast_in_the_chamber() {
             s.equilibrium().is_some_and(|e| e.settled),
             s.equilibrium().and_then(|e| e.t),
             s.equilibrium().and_then(|e| e.spread),
-            s.equilibrium().and_then(|e| e.gas_volume_average_p),
+            s.equilibrium().and_then(|e| e.gauges_p),
             (0..4).map(|k| peak(s, k)).collect::<Vec<_>>(),
             (0..4).map(|k| arrival(s, k)).collect::<Vec<_>>(),
             s.wall_s,
@@ -311,12 +311,12 @@ fn gauge_peaks_do_not_depend_on_1e_12_perturbations() {
     }
 }
 
-/// Robust answers: the gas pressure of the chamber without water at 5 ms (24 x 24) changes
-/// by less than 2 % when the initial positions are perturbed at the 1e-12 level, measured
-/// as the gas volume average. Issue 13 asks 1 % of the reported equilibrium pressure; that
-/// is met by the volume average but not by the gauges: measured on 2026-12-15 (night) on
-/// the default scheme, every run settled, the volume average moved by up to 0.88 % (55.66 /
-/// 55.39 / 55.59 / 56.15 bar), the gauges' `equilibrium_p` (printed beside it) by up to
+/// Robust answers: the equilibrium pressure of the chamber without water (24 x 24, every run
+/// to 5 ms) changes by less than 1 % when the initial positions are perturbed at the 1e-12
+/// level (issue 13). The equilibrium pressure is the window mean of the gas volume average
+/// (`blastsph::measure::equilibrium`); the gauges' level is printed beside it. Measured on
+/// 2026-12-15 (night) on the default scheme, every run settled: the volume average at 5 ms
+/// moved by up to 0.88 % (55.66 / 55.39 / 55.59 / 56.15 bar), the gauges' level by up to
 /// 3.7 % (55.2 / 56.3 / 55.1 / 57.2 bar): on this grid the gauges read a few particles
 /// each. Every run goes to 5 ms (`equilibrium.stop = false`): a run that settles stops
 /// there, and runs stopped at different times moved by 2.5 % (previous scheme).
@@ -326,22 +326,20 @@ fn gas_pressure_does_not_depend_on_1e_12_perturbations() {
     // every run to 5 ms: a run that settles stops there, and the runs would be compared at
     // different times
     let s = perturbed_runs("chamber-air", 24, None, &["equilibrium.stop=false"]);
-    let avg = |r: &Summary| {
-        r.equilibrium()
-            .and_then(|e| e.gas_volume_average_p)
-            .unwrap_or(f64::NAN)
-    };
+    let p_eq = |r: &Summary| r.equilibrium_p().unwrap_or(f64::NAN);
     for r in &s {
         println!(
-            "gas volume average {:e} Pa, gauges' equilibrium_p {:?} (settled {})",
-            avg(r),
-            r.equilibrium_p(),
+            "equilibrium {:e} Pa, gauges' level {:?}, gas volume average at the end {:?} \
+             (settled {})",
+            p_eq(r),
+            r.equilibrium().and_then(|e| e.gauges_p),
+            r.equilibrium().and_then(|e| e.gas_volume_average_p),
             r.equilibrium().is_some_and(|e| e.settled)
         );
     }
-    let p0 = avg(&s[0]);
+    let p0 = p_eq(&s[0]);
     for (k, r) in s.iter().enumerate().skip(1) {
-        let p = avg(r);
-        assert!((p / p0 - 1.0).abs() < 0.02, "seed {k}: {p} vs {p0}");
+        let p = p_eq(r);
+        assert!((p / p0 - 1.0).abs() < 0.01, "seed {k}: {p} vs {p0}");
     }
 }

@@ -344,10 +344,15 @@ fn tnt_expanding_into_air_runs_cleanly() {
     assert!(p_air_max > 1e7, "air not shocked: {p_air_max}");
 }
 
-/// Underwater explosion of a 137 kg TNT sphere (quasi-1D spherical): peak pressures at
-/// 10 <= R/a <= 25 within 20 % of Cole's empirical law (valid for R/a > 10).
+/// Underwater explosion of a 137 kg TNT sphere (quasi-1D spherical) on the default scheme:
+/// total energy conserved within 0.5 % (the quasi-1D energy source in its pair form), and
+/// peak pressures at 10 <= R/a <= 25 within 20 % of Cole's empirical law (valid for R/a >
+/// 10). Measured on 2026-12-21 (3068 particles): SPH / Cole 0.993 / 0.946 / 0.912 / 0.867 /
+/// 0.839 at R/a 10 / 12.5 / 15 / 20 / 25, drift +1.2e-3; at twice the resolution 1.015 /
+/// 0.969 / 0.935 / 0.890 / 0.862 (2.2-2.7 % apart). Issue 13's 10 % holds to R/a 15; beyond it
+/// the computed peak decays faster than Cole's law (docs/verification.md).
 #[test]
-#[ignore = "long verification suite, run by .ci/run (about 4 minutes)"]
+#[ignore = "long verification suite, run by .ci/run (about 2 minutes)"]
 fn underwater_explosion_peaks_follow_cole() {
     let r = run_1d("undex-sphere", &[]);
     let peaks = match &r.summary.verification {
@@ -359,6 +364,12 @@ fn underwater_explosion_peaks_follow_cole() {
         let (ra, ratio) = (p.r_over_a, p.ratio);
         assert!(ra.is_finite() && ratio.is_finite(), "{p:?}");
         println!("R/a = {ra:5.1}: SPH/Cole = {ratio:.3}");
+    }
+    let drift = r.summary.energy_drift;
+    println!("energy drift {drift:+.2e}");
+    assert!(drift.abs() < 5e-3, "energy drift {drift}");
+    for p in &peaks {
+        let (ra, ratio) = (p.r_over_a, p.ratio);
         if (10.0 - 1e-9..=25.0 + 1e-9).contains(&ra) {
             assert!((ratio - 1.0).abs() < 0.2, "R/a = {ra}: ratio {ratio}");
         }

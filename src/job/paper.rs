@@ -323,12 +323,13 @@ fn air_part(md: &mut String, out: &Path, label: &str, a: &Summary, p_air: f64) {
          in a trace is a time when no air covers the gauge). Arrival: the first time a \
          gauge's pressure doubles; peak: the largest pressure within 0.1 ms after it (the \
          incident shock; later reflections and late spikes are in `max_p`). The \
-         equilibrium pressure: for it the gauges read the gas mixture (air and products, \
-         never water); it is the window mean of the mean gauge pressure once, over the \
-         trailing 1 ms, the gauges' time means agree within 0.2 ((max - min)/mean) and \
-         the mean stays within 0.2 of its window mean (`crate::measure::equilibrium`); the \
-         run stops there, or at 5 ms with `settled: false` and the mean over the last \
-         window.\n",
+         equilibrium: the chamber has settled once, over the trailing 1 ms, the gauges \
+         (reading the gas mixture, air and products, never water) agree in their time \
+         means within 0.2 ((max - min)/mean) and their mean stays within 0.2 of its window \
+         mean; the equilibrium pressure is then the window mean of the volume-averaged \
+         gas pressure (`crate::measure::equilibrium`: less noisy than the gauges, which \
+         read a few particles each; their level is `gauges_p`). The run stops there, or \
+         at 5 ms with `settled: false` and the means over the last window.\n",
         a.particles
     );
     let _ = writeln!(
@@ -645,13 +646,12 @@ fn air_discussion(md: &mut String, p_air: f64, air: &Summary) {
          density among gas particles of alike mass (README), which lets the products fill \
          their share of the chamber. On the paper's layout no density rule does \
          (docs/multimaterial.md section 7). \
-         The volume-averaged gas pressure is {:.1} bar; kinetic energy left: {:.1e} of the \
-         total.",
+         The gauges' level is {:.1} bar; kinetic energy left: {:.1e} of the total.",
         p_air / 1e5,
         100.0 * (p_air / 48.3e5 - 1.0),
         lo / 1e5,
         hi / 1e5,
-        f(eq.and_then(|e| e.gas_volume_average_p)) / 1e5,
+        f(eq.and_then(|e| e.gauges_p)) / 1e5,
         f(eq.and_then(|e| e.kinetic_fraction)),
     );
 }

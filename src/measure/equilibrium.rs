@@ -12,15 +12,20 @@
 //!   a gauge history as its "constant" level), and
 //! - `p_bar` stays within `tolerance` of its window mean at every sample.
 //!
-//! The equilibrium pressure is the window mean of `p_bar` at the first time the test
-//! passes. Without settling, the run reports the mean over the last window and says that
-//! it had not settled.
+//! The equilibrium pressure is the window mean, over that same window, of the
+//! volume-averaged gas pressure `sum V_i p_i / sum V_i` over the gas particles (`V_i = m_i /
+//! rho_i`; air and products, water excluded; [`volume_average`]). Without settling, the run
+//! reports the mean over the last window and says that it had not settled. The gauges'
+//! window mean of `p_bar` is reported beside it (`gauges_p`).
 //!
-//! The volume-averaged gas pressure `sum V_i p_i / sum V_i` over the gas particles (`V_i =
-//! m_i / rho_i`; ideal gas and products, water excluded) is recorded beside it
-//! ([`volume_average`]): for ideal gases at rest it is exactly `sum (gamma - 1) m e / A`, the
-//! quantity the energy bracket below bounds, so the two together show whether energy is
-//! held by a few compressed particles that the gauges do not see.
+//! Why the volume average and not the gauges (since 2026-12-21): the gauges test that the
+//! pressure is uniform, but each reads the few particles within a kernel of its point, so
+//! their level carries the particle noise. Measured on the default scheme: four 24 x 24
+//! no-water chambers whose initial positions differ at the 1e-12 level gave gauge levels
+//! within 3.7 % of each other and volume averages within 0.9 %; a change of the
+//! second-law tolerance moved the 50 x 50 gauges' level by 2.3 % and the volume average by
+//! 0.1 %. For ideal gases at rest the volume average is exactly `sum (gamma - 1) m e / A`,
+//! the quantity the energy bracket below bounds.
 //!
 //! Energy bracket (docs/chamber.md, no water): with the kinetic energy gone, `p A =
 //! (gamma - 1) x internal energy` for each gas, 0.3 for the products (JWL at low density)
@@ -194,11 +199,11 @@ impl Monitor {
         false
     }
 
-    /// Time-weighted (trapezoid) mean over samples `start..` of `value(k)`, skipping the
+    /// Time-weighted (trapezoid) mean over samples `start..end` of `value(k)`, skipping the
     /// intervals where it is not finite; NaN when none is.
-    fn time_mean(&self, start: usize, value: impl Fn(usize) -> f64) -> f64 {
+    fn time_mean(&self, start: usize, end: usize, value: impl Fn(usize) -> f64) -> f64 {
         let (mut acc, mut dur) = (0.0, 0.0);
-        for k in start + 1..self.samples.len() {
+        for k in start + 1..end {
             let (a, b) = (value(k - 1), value(k));
             if a.is_finite() && b.is_finite() {
                 let dt = self.samples[k].0 - self.samples[k - 1].0;
@@ -231,9 +236,10 @@ impl Monitor {
                 spread: f64::NAN,
             };
         }
-        let mean = self.time_mean(start, |k| self.samples[k].1);
+        let end = self.samples.len();
+        let mean = self.time_mean(start, end, |k| self.samples[k].1);
         let gauge_means: Vec<f64> = (0..self.n_gauges)
-            .map(|g| self.time_mean(start, |k| self.readings[k * self.n_gauges + g]))
+            .map(|g| self.time_mean(start, end, |k| self.readings[k * self.n_gauges + g]))
             .collect();
         let (_, spread) = mean_and_spread(&gauge_means);
         let (lo, hi) = win
@@ -254,6 +260,18 @@ impl Monitor {
             settled,
             spread,
         }
+    }
+
+    /// Time mean of `values` (one per sample) over the window `[t - W, t]`, Pa.
+    pub fn window_mean(&self, t: f64, values: &[f64]) -> f64 {
+        let start = self
+            .samples
+            .partition_point(|s| s.0 < t - self.params.window);
+        let end = self.samples.partition_point(|s| s.0 <= t).min(values.len());
+        if start >= end {
+            return f64::NAN;
+        }
+        self.time_mean(start, end, |k| values[k])
     }
 
     /// The equilibrium: the settled state if the test passed, else the last window's mean
@@ -326,6 +344,11 @@ impl<const D: usize> Watch<D> {
         settled
     }
 
+    /// The volume-averaged gas pressure of every sample, Pa.
+    fn gas_avg_p(&self) -> Vec<f64> {
+        self.gas_avg.iter().map(|g| g.0).collect()
+    }
+
     /// The summary's `equilibrium_p` and `equilibrium` block; `bracket` is the chamber's
     /// total energy (J/m) and area (m^2) when it holds gas only (the energy bracket applies).
     pub fn summary(&self, bracket: Option<(f64, f64)>) -> SettlingSummary {
@@ -333,7 +356,9 @@ impl<const D: usize> Watch<D> {
         let last = self.gas_avg.last();
         let energy_bracket = bracket.map(|(energy, area)| {
             let (lo, hi) = energy_bracket(energy, area);
-            let p = eq.map_or(f64::NAN, |e| e.p);
+            let p = eq
+                .map(|e| self.monitor.window_mean(e.t, &self.gas_avg_p()))
+                .unwrap_or(f64::NAN);
             let pv = last.map_or(f64::NAN, |g| g.0);
             EnergyBracket {
                 low: lo,
@@ -342,7 +367,11 @@ impl<const D: usize> Watch<D> {
                 gas_volume_average_within: pv >= lo && pv <= hi,
             }
         });
-        let p = eq.and_then(|e| finite(e.p));
+        let gauges_p = eq.and_then(|e| finite(e.p));
+        let avg = self.gas_avg_p();
+        let p = eq
+            .and_then(|e| finite(self.monitor.window_mean(e.t, &avg)))
+            .or(gauges_p);
         SettlingSummary {
             equilibrium_p: p,
             equilibrium: EquilibriumSummary {
@@ -353,10 +382,12 @@ impl<const D: usize> Watch<D> {
                 window: self.monitor.params.window,
                 tolerance: self.monitor.params.tolerance,
                 reads: self.monitor.params.reads,
-                definition: "window mean of the mean gauge pressure once, over the trailing \
-                    window, the gauges' time means agree within the tolerance ((max - min)/mean) \
-                    and the mean gauge pressure stays within the tolerance of its window mean"
+                definition: "window mean of the volume-averaged gas pressure over the trailing \
+                    window at which the chamber settled: the gauges' time means agree within the \
+                    tolerance ((max - min)/mean) and the mean gauge pressure stays within the \
+                    tolerance of its window mean"
                     .into(),
+                gauges_p,
                 gas_volume_average_p: last.and_then(|g| finite(g.0)),
                 kinetic_fraction: last.and_then(|g| finite(g.1)),
                 energy_bracket,
@@ -421,6 +452,29 @@ mod tests {
         let t_env = tau * (0.5f64 / 0.05).ln();
         assert!(first.unwrap() >= t_env && first.unwrap() < t_env + 1.5e-3);
         assert!((eq.p - 5.0e6).abs() < 0.02 * 5.0e6, "{}", eq.p);
+    }
+
+    /// The equilibrium pressure's window mean: a volume average rising linearly while the
+    /// gauges read a constant has, over the settling window, the mean of the line there
+    /// (the trapezoid rule is exact for it), whatever the samples after that window.
+    #[test]
+    fn window_mean_of_a_line_is_its_midpoint() {
+        let mut m = Monitor::new(Settling::default(), 1);
+        let w = Settling::default().window;
+        let mut avg = Vec::new();
+        let mut settled = None;
+        for k in 0..3000 {
+            let t = k as f64 * 1.0e-6;
+            if m.push(t, &[1.0e6]) && settled.is_none() {
+                settled = Some(t);
+            }
+            avg.push(2.0e6 + 1.0e9 * t);
+        }
+        let t = m.result().unwrap().t;
+        assert_eq!(Some(t), settled);
+        let expect = 2.0e6 + 1.0e9 * (t - 0.5 * w);
+        let got = m.window_mean(t, &avg);
+        assert!((got / expect - 1.0).abs() < 1e-3, "{got} vs {expect}");
     }
 
     #[test]

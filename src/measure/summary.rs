@@ -224,7 +224,8 @@ pub struct SettlingSummary {
 /// The `equilibrium` block ([`crate::measure::equilibrium`]).
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct EquilibriumSummary {
-    /// Equilibrium pressure, Pa.
+    /// Equilibrium pressure, Pa: the window mean of the volume-averaged gas pressure
+    /// (`crate::measure::equilibrium`).
     pub p: Option<f64>,
     /// When the chamber settled (or the end time), s.
     pub t: Option<f64>,
@@ -237,6 +238,9 @@ pub struct EquilibriumSummary {
     pub tolerance: f64,
     pub reads: Reads,
     pub definition: String,
+    /// The gauges' level: the window mean of the mean gauge pressure, Pa.
+    #[serde(default)]
+    pub gauges_p: Option<f64>,
     /// Volume-averaged gas pressure at the end, Pa.
     pub gas_volume_average_p: Option<f64>,
     /// Kinetic over total energy at the end.

@@ -73,8 +73,7 @@ impl GeoFactors<'_> {
         for k in 0..D {
             acc.dv[k] *= gi;
         }
-        acc.de = gi * acc.de
-            + hoop.unwrap_or_else(|| -self.n * p.p[i] / p.rho[i] * vr_over_r);
+        acc.de = gi * acc.de + hoop.unwrap_or_else(|| -self.n * p.p[i] / p.rho[i] * vr_over_r);
         acc.drho = acc.drho / gi - self.n * p.rho[i] * vr_over_r;
         acc.divv += self.n * vr_over_r;
     }

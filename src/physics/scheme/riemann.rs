@@ -504,7 +504,10 @@ pub fn compute_rates<const D: usize>(
         let Some(t) = pair_terms::<D>(i, j, pg, rec, grads, prm) else {
             return;
         };
-        let (mi, mj) = (rec[i * stride(D) + 2 * D + M], rec[j * stride(D) + 2 * D + M]);
+        let (mi, mj) = (
+            rec[i * stride(D) + 2 * D + M],
+            rec[j * stride(D) + 2 * D + M],
+        );
         sums[i].add(&t, mj, t.rho_j, 1.0);
         if j < n {
             sums[j].add(&t, mi, t.rho_i, -1.0);
