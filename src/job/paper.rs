@@ -577,13 +577,12 @@ fn discussion(
              thickness {} (paper: 17.8 % at 1.0, and a non-monotonic curve 73.7 / 58.8 / \
              17.8 / 32.7 / 55.5 %). Our scheme conserves total energy (drifts in the table), \
              and without heat conduction or droplet physics the water can hold only the \
-             energy that the shock and the artificial viscosity put into it, plus its share \
-             of the kinetic energy that is dissipated there; the paper's sharp optimum at \
-             thickness 1 depends on how the energy is shared between water and gas late in \
-             the run, which neither model resolves well (the products start as only 8 x 8 \
-             particles in the quarter at 100 x 100, 3 x 3 at 50 x 50, and are split as \
-             they expand; behind water a few dozen large products particles fill the \
-             region around the axis, and the gas there stays above the air's pressure).",
+             energy that the shock and the pair terms' dissipation put into it, plus its \
+             share of the kinetic energy that is dissipated there; the paper's sharp \
+             optimum at thickness 1 depends on how the energy is shared between water and \
+             gas late in the run, which neither model resolves well (a shield 1.0 is 5 \
+             water particles thick at 100 x 100 and 2.5 at 50 x 50; the peaks and arrivals \
+             behind it are not converged between the two, README).",
             100.0 * best.1,
             best.0
         );
