@@ -68,10 +68,6 @@ pub struct SchemeParams {
     /// Riemann scheme: slope `s` of the shock impedance `rho (c + s max(0, u_L - u_R))`
     /// (Dukowicz 1985; `(gamma + 1)/2` = 1.2 for air, about 1.9 for water's Hugoniot).
     pub shock_slope: f64,
-    /// Riemann scheme: `eps` of the repulsion between unlike particles (Monaghan & Rafiee
-    /// 2013), `eps (|p_i| + |p_j|)` added to the interface pressure of a pair of two
-    /// materials (0 = none).
-    pub interface_repulsion: f64,
     /// `alpha_Pi` of eq. (14).
     pub alpha: f64,
     /// `beta_Pi` of eq. (14).
@@ -130,12 +126,6 @@ impl SchemeParams {
         if !(self.shock_slope >= 0.0 && self.shock_slope.is_finite()) {
             return err("scheme.shock_slope", "expected a finite number >= 0".into());
         }
-        if !(self.interface_repulsion >= 0.0 && self.interface_repulsion.is_finite()) {
-            return err(
-                "scheme.interface_repulsion",
-                "expected a finite number >= 0".into(),
-            );
-        }
         if self.kind == SchemeKind::Riemann {
             // the options of the paper's scheme alone: set with the Riemann scheme they
             // would be ignored, so they are refused
@@ -155,8 +145,8 @@ impl SchemeParams {
                         key,
                         format!(
                             "{key} belongs to the paper's scheme (kind = \"paper\"); the \
-                             Riemann scheme takes limiter, shock_slope, interface_repulsion, \
-                             density, pair_kernel and unburnt"
+                             Riemann scheme takes limiter, shock_slope, density, \
+                             pair_kernel and unburnt"
                         ),
                     );
                 }
@@ -233,7 +223,6 @@ impl Default for SchemeParams {
             kind: SchemeKind::Riemann,
             limiter: Limiter::VanLeer,
             shock_slope: 1.5,
-            interface_repulsion: 0.0,
             alpha: 1.0,
             beta: 1.0,
             eta: 0.1,

@@ -725,12 +725,6 @@ fn pair_terms<const D: usize>(
         pi.min(pj).min(0.0)
     };
     ps = ps.max(floor);
-    if !same && prm.interface_repulsion > 0.0 {
-        // Monaghan & Rafiee (2013): a repulsion between unlike particles, here added
-        // to the pair's interface pressure (so that the pair's work stays p* (v - v*)
-        // and total energy is conserved)
-        ps += prm.interface_repulsion * (pi.abs() + pj.abs());
-    }
     // the pair's symmetric weight S_ij (see the module doc), with the weight densities
     let (wi, wj) = (fi[RW], fj[RW]);
     let s_ij = if same && !(fi[NUM] > 0.0 && fj[NUM] > 0.0) {
