@@ -942,13 +942,8 @@ mod tests {
         let p = random_particles(300, 4242);
         let nl = neighbours(&p, 2.0 * p.h.iter().cloned().fold(0.0, f64::max));
         let mut failed_strict = 0;
-        for limiter in [Limiter::None, Limiter::Minmod, Limiter::VanLeer] {
-            let prm = SchemeParams {
-                kind: super::super::SchemeKind::Riemann,
-                limiter,
-                gas_mask: 0b01,
-                ..Default::default()
-            };
+        for limiter in LIMITERS {
+            let prm = params_with(limiter);
             let mut buf = Vec::new();
             let mut geo = Vec::new();
             let (rec, grads) = prepare(&p, &nl, &prm, None, &[], &mut buf, &mut geo);
@@ -984,19 +979,26 @@ mod tests {
         assert!(failed_strict > 0, "no pair cools a side at all");
     }
 
+    const LIMITERS: [Limiter; 3] = [Limiter::None, Limiter::Minmod, Limiter::VanLeer];
+
+    /// The Riemann scheme with `limiter`, material 0 a gas.
+    fn params_with(limiter: Limiter) -> SchemeParams {
+        SchemeParams {
+            kind: super::super::SchemeKind::Riemann,
+            limiter,
+            gas_mask: 0b01,
+            ..Default::default()
+        }
+    }
+
     /// The Riemann rates of `p` (material 0 a gas) with each limiter, handed to `check`.
     fn for_each_limiter(
         p: &Particles<3>,
         mut check: impl FnMut(Limiter, &SchemeParams, &[Rates<3>]),
     ) {
         let nl = neighbours(p, 2.0 * p.h.iter().cloned().fold(0.0, f64::max));
-        for limiter in [Limiter::None, Limiter::Minmod, Limiter::VanLeer] {
-            let prm = SchemeParams {
-                kind: super::super::SchemeKind::Riemann,
-                limiter,
-                gas_mask: 0b01,
-                ..Default::default()
-            };
+        for limiter in LIMITERS {
+            let prm = params_with(limiter);
             let mut out = Vec::new();
             compute_rates(p, &nl, &prm, None, &[], &mut Vec::new(), &mut out);
             check(limiter, &prm, &out);
