@@ -344,21 +344,19 @@ impl<const D: usize> Watch<D> {
         settled
     }
 
-    /// The volume-averaged gas pressure of every sample, Pa.
-    fn gas_avg_p(&self) -> Vec<f64> {
-        self.gas_avg.iter().map(|g| g.0).collect()
-    }
-
     /// The summary's `equilibrium_p` and `equilibrium` block; `bracket` is the chamber's
     /// total energy (J/m) and area (m^2) when it holds gas only (the energy bracket applies).
     pub fn summary(&self, bracket: Option<(f64, f64)>) -> SettlingSummary {
         let eq = self.monitor.result();
         let last = self.gas_avg.last();
+        let gauges_p = eq.and_then(|e| finite(e.p));
+        let avg: Vec<f64> = self.gas_avg.iter().map(|g| g.0).collect();
+        let p = eq
+            .and_then(|e| finite(self.monitor.window_mean(e.t, &avg)))
+            .or(gauges_p);
         let energy_bracket = bracket.map(|(energy, area)| {
             let (lo, hi) = energy_bracket(energy, area);
-            let p = eq
-                .map(|e| self.monitor.window_mean(e.t, &self.gas_avg_p()))
-                .unwrap_or(f64::NAN);
+            let p = p.unwrap_or(f64::NAN);
             let pv = last.map_or(f64::NAN, |g| g.0);
             EnergyBracket {
                 low: lo,
@@ -367,11 +365,6 @@ impl<const D: usize> Watch<D> {
                 gas_volume_average_within: pv >= lo && pv <= hi,
             }
         });
-        let gauges_p = eq.and_then(|e| finite(e.p));
-        let avg = self.gas_avg_p();
-        let p = eq
-            .and_then(|e| finite(self.monitor.window_mean(e.t, &avg)))
-            .or(gauges_p);
         SettlingSummary {
             equilibrium_p: p,
             equilibrium: EquilibriumSummary {
