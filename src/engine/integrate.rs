@@ -356,7 +356,7 @@ impl<const D: usize> Simulation<D> {
         self.cands_valid = false;
         self.timing.grid_s += lap.lap();
         // the scheme decides how the density is updated; the loop follows its plan
-        let plan = self.scheme.density_plan(self.step);
+        let plan = self.scheme.density_plan();
         self.density_plan = plan;
         if self.smoothing.mode != SmoothingMode::Fixed || active.is_some() {
             // one candidate gather for the h correction and every pair list of the step

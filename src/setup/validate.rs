@@ -507,7 +507,6 @@ mod tests {
             ("energy", "own_pressure"),
             ("alpha", "0.5"),
             ("conductivity", "1"),
-            ("reinit_every", "10"),
         ] {
             let e = s.parse(&[format!("scheme.{key}={value}")]).unwrap_err();
             assert_eq!(e.key, format!("scheme.{key}"), "{e}");

@@ -252,29 +252,6 @@ pub fn apply_hybrid(rho: &mut [f64], targets: &[(f64, bool)]) -> usize {
     count
 }
 
-/// Shepard-filtered density over neighbours of the same material (see
-/// [`SchemeParams::reinit_every`]). Writes real particles only.
-pub fn shepard_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList, mode: PairKernel) {
-    let n = p.n_real;
-    let pr: &Particles<D> = p;
-    let rho: Vec<f64> = (0..n)
-        .into_par_iter()
-        .with_min_len(128)
-        .map(|i| {
-            if !nl.listed(i) {
-                return pr.rho[i];
-            }
-            let (num, den) = same_material_sums(pr, nl, i, mode);
-            if den > 0.0 {
-                num / den
-            } else {
-                pr.rho[i]
-            }
-        })
-        .collect();
-    p.rho[..n].copy_from_slice(&rho);
-}
-
 /// How the density is updated in one evaluation and the closing kick of its step, as
 /// decided by [`super::SchemeParams::density_plan`]; the time loop follows it.
 /// What the density plans need of each material: whether it is a gas, and its
@@ -313,10 +290,6 @@ impl DensityMaterials<'_> {
 pub enum DensityPlan {
     /// Integrated by the continuity equation, eq. (17a), only.
     Continuity,
-    /// Integrated by continuity and, at this evaluation, re-initialised by the
-    /// Shepard-filtered summation over the same material ([`shepard_density`], see
-    /// [`SchemeParams::reinit_every`]).
-    Reinit,
     /// A kernel sum over the positions ([`sum_density`] of this
     /// [`DensityMode::is_summation`] mode), not integrated in time: it is computed at every
     /// evaluation (also within the density-based smoothing-length iteration) and the
@@ -390,10 +363,6 @@ impl DensityPlan {
             }
             DensityPlan::Sum(mode) => {
                 sum_density(mode, p, nl, pair);
-                Some(0)
-            }
-            DensityPlan::Reinit => {
-                shepard_density(p, nl, pair);
                 Some(0)
             }
         }

@@ -43,8 +43,8 @@ mod tests;
 /// The burn model is the detonation's ([`crate::physics::detonation`]); a scheme option.
 pub use crate::physics::detonation::UnburntModel;
 pub use density::{
-    apply_hybrid, hybrid_targets, number_density, shepard_density, sum_density, summation_density,
-    DensityMaterials, DensityPlan,
+    apply_hybrid, hybrid_targets, number_density, sum_density, summation_density, DensityMaterials,
+    DensityPlan,
 };
 pub use geometry::{GeoFactors, Geometry};
 pub use options::{
@@ -81,12 +81,6 @@ pub struct SchemeParams {
     pub continuity: ContinuityForm,
     pub momentum: MomentumForm,
     pub energy: EnergyForm,
-    /// With continuity density: every this many steps the density is re-initialised by the
-    /// Shepard-filtered summation over the same material,
-    /// `rho_i = sum_j m_j W_ij / sum_j (m_j/rho_j) W_ij` (Colagrossi & Landrini 2003),
-    /// which removes the drift of the continuity density in violent expansions while
-    /// keeping material interfaces sharp. 0 = never (the paper's scheme).
-    pub reinit_every: u64,
     /// Model of unreacted explosive ahead of the detonation front.
     pub unburnt: UnburntModel,
     /// How the kernel of a pair is symmetrised.
@@ -138,7 +132,6 @@ impl SchemeParams {
                 ("scheme.beta", self.beta == d.beta),
                 ("scheme.eta", self.eta == d.eta),
                 ("scheme.conductivity", self.conductivity == d.conductivity),
-                ("scheme.reinit_every", self.reinit_every == d.reinit_every),
             ] {
                 if !unchanged {
                     return err(
@@ -230,7 +223,6 @@ impl Default for SchemeParams {
             continuity: ContinuityForm::Paper,
             momentum: MomentumForm::Paper,
             energy: EnergyForm::Paper,
-            reinit_every: 0,
             unburnt: UnburntModel::Ramp,
             pair_kernel: PairKernel::Mean,
             conductivity: 0.0,
@@ -250,10 +242,9 @@ impl SchemeParams {
         })
     }
 
-    /// How the density is updated at the evaluation of step `step` (the steps taken so
-    /// far) and in the closing kick that follows it: the one place that reads
-    /// [`SchemeParams::density`] and [`SchemeParams::reinit_every`] for the time loop.
-    pub fn density_plan(&self, step: u64) -> DensityPlan {
+    /// How the density is updated at an evaluation and in the closing kick that follows
+    /// it: the one place that reads [`SchemeParams::density`] for the time loop.
+    pub fn density_plan(&self) -> DensityPlan {
         if self.kind == SchemeKind::Riemann {
             return DensityPlan::Floor {
                 gas_number: self.density() == DensityMode::GasNumber,
@@ -263,13 +254,7 @@ impl SchemeParams {
             DensityMode::Summation | DensityMode::Number => DensityPlan::Sum(self.density()),
             DensityMode::Hybrid => DensityPlan::Hybrid { gas_number: false },
             DensityMode::GasNumber => DensityPlan::Hybrid { gas_number: true },
-            DensityMode::Continuity => {
-                if self.reinit_every > 0 && step > 0 && step.is_multiple_of(self.reinit_every) {
-                    DensityPlan::Reinit
-                } else {
-                    DensityPlan::Continuity
-                }
-            }
+            DensityMode::Continuity => DensityPlan::Continuity,
         }
     }
 

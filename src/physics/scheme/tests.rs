@@ -378,35 +378,30 @@ fn conductivity_moves_heat_from_hot_to_cold_and_conserves_it() {
 }
 
 /// The density plan: a kernel sum is never integrated, the hybrid densities are integrated
-/// and bounded after the kick, the continuity density is re-initialised every
-/// `reinit_every` steps (not at step 0), and only then.
+/// and bounded after the kick, the continuity density is integrated only.
 #[test]
 fn density_plan_follows_the_options() {
-    let plan = |density, reinit_every, step| {
+    let plan = |density| {
         SchemeParams {
             kind: SchemeKind::Paper,
             density: Some(density),
-            reinit_every,
             ..Default::default()
         }
-        .density_plan(step)
+        .density_plan()
     };
     for mode in [DensityMode::Summation, DensityMode::Number] {
-        let p = plan(mode, 3, 3);
+        let p = plan(mode);
         assert_eq!(p, DensityPlan::Sum(mode));
         assert!(!p.integrated() && p.is_sum() && !p.bounds_after_kick());
     }
     for (mode, gas_number) in [(DensityMode::Hybrid, false), (DensityMode::GasNumber, true)] {
-        let p = plan(mode, 3, 3);
+        let p = plan(mode);
         assert_eq!(p, DensityPlan::Hybrid { gas_number });
         assert!(p.integrated() && !p.is_sum() && p.bounds_after_kick());
     }
-    let c = DensityMode::Continuity;
-    assert_eq!(plan(c, 0, 6), DensityPlan::Continuity);
-    assert_eq!(plan(c, 3, 0), DensityPlan::Continuity);
-    assert_eq!(plan(c, 3, 4), DensityPlan::Continuity);
-    assert_eq!(plan(c, 3, 6), DensityPlan::Reinit);
-    assert!(DensityPlan::Reinit.integrated() && !DensityPlan::Reinit.bounds_after_kick());
+    let p = plan(DensityMode::Continuity);
+    assert_eq!(p, DensityPlan::Continuity);
+    assert!(p.integrated() && !p.is_sum() && !p.bounds_after_kick());
 }
 
 /// A reproducible stream of uniform numbers in [0, 1) (a 64-bit linear congruential
