@@ -315,10 +315,9 @@ fn gauge_peaks_do_not_depend_on_1e_12_perturbations() {
 /// to 5 ms) changes by less than 1 % when the initial positions are perturbed at the 1e-12
 /// level (issue 13). The equilibrium pressure is the window mean of the gas volume average
 /// (`blastsph::measure::equilibrium`); the gauges' level is printed beside it. Measured on
-/// 2026-12-15 (night) on the default scheme, every run settled: the volume average at 5 ms
-/// moved by up to 0.88 % (55.66 / 55.39 / 55.59 / 56.15 bar), the gauges' level by up to
-/// 3.7 % (55.2 / 56.3 / 55.1 / 57.2 bar): on this grid the gauges read a few particles
-/// each. Every run goes to 5 ms (`equilibrium.stop = false`): a run that settles stops
+/// 2026-12-21, every run settled: `equilibrium_p` 54.67 / 54.70 / 54.55 / 54.74 bar (within
+/// 0.22 %), the gauges' level 53.8 / 54.0 / 54.8 / 55.6 bar (3.4 %): on this grid the
+/// gauges read a few particles each. Every run goes to 5 ms (`equilibrium.stop = false`): a run that settles stops
 /// there, and runs stopped at different times moved by 2.5 % (previous scheme).
 #[test]
 #[ignore = "long verification suite, run by .ci/run (four 24 x 24 chamber runs to 5 ms)"]
