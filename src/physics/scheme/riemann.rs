@@ -169,9 +169,9 @@ pub const COOLING_TOLERANCE: f64 = 0.2;
 /// The tolerance: in smooth flow the reconstructed `p*` is the midpoint pressure, which
 /// differs from `p_i` by half the pair's difference, so about half of all pairs cool one
 /// side by a term of second order (`(p* - p_i)(u_i - u*) ~ h^2`); the strict test (`kappa
-/// = 0`) sent them to first order, and its dissipation damped the underwater shock by
-/// 27 % at R/a = 25. At a steep expansion `p*` is a multiple of `p_i`, far outside the
-/// tolerance.
+/// = 0`) sent them to half or first order, and that dissipation lowered the underwater
+/// peak at R/a = 25 from 0.84 to 0.73 of Cole's law. At a steep expansion `p*` is a
+/// multiple of `p_i`, far outside the tolerance.
 #[inline(always)]
 pub fn heats_both(ps: f64, us: f64, (p_i, u_i): (f64, f64), (p_j, u_j): (f64, f64)) -> bool {
     let (di, dj) = (u_i - us, us - u_j);
@@ -930,6 +930,62 @@ mod tests {
                 "{limiter:?}: energy rate {power}"
             );
         });
+    }
+
+    /// Quasi-1D spherical symmetry: the total energy rate `sum_i M_i (v_i Dv_i/Dt +
+    /// De_i/Dt)` with the true masses `M_i = m_i r0_i^2` (up to `4 pi`) vanishes for a random
+    /// two-material state away from the axis, every limiter: the energy source in its pair
+    /// form cancels the pair terms' residual (docs/equations.md section 8; with the
+    /// per-particle source `-n p v/(rho r)` it does not).
+    #[test]
+    fn quasi_1d_pair_terms_conserve_energy() {
+        let mut rnd = super::super::tests::uniform(31);
+        let seeds: Vec<Seed<1>> = (0..200)
+            .map(|_| {
+                let heavy = rnd() < 0.3;
+                Seed::<1> {
+                    x: [0.5 + rnd()],
+                    v: [rnd() - 0.5],
+                    m: if heavy { 1000.0 } else { 1.0 } * (0.5 + rnd()) * 0.005,
+                    rho: if heavy { 1000.0 } else { 1.0 } * (1.0 + rnd()),
+                    e: 1.0 + rnd(),
+                    h: 0.01 + 0.01 * rnd(),
+                    mat: heavy as u16,
+                    t_burn: f64::INFINITY,
+                }
+            })
+            .collect();
+        let mut p = Particles::from_seeds(&seeds, &[]);
+        for i in 0..p.len() {
+            p.p[i] = rnd();
+            p.c[i] = 1.0 + rnd();
+        }
+        // initial radii within 10 % of the current ones
+        let r0: Vec<f64> = p.x.iter().map(|x| x[0] * (0.9 + 0.2 * rnd())).collect();
+        let g: Vec<f64> =
+            p.x.iter()
+                .zip(&r0)
+                .map(|(x, r)| (x[0] / r).powi(2))
+                .collect();
+        let geo = GeoFactors { n: 2.0, g: &g };
+        let nl = neighbours(&p, 2.0 * p.h.iter().cloned().fold(0.0, f64::max));
+        for limiter in LIMITERS {
+            let prm = params_with(limiter);
+            let mut out = Vec::new();
+            compute_rates(&p, &nl, &prm, Some(&geo), &[], &mut Vec::new(), &mut out);
+            let (mut power, mut scale) = (0.0, 0.0);
+            for i in 0..p.n_real {
+                let big_m = p.m[i] * r0[i] * r0[i];
+                let (kin, int) = (big_m * p.v[i][0] * out[i].dv[0], big_m * out[i].de);
+                power += kin + int;
+                scale += kin.abs() + int.abs();
+            }
+            assert!(scale > 0.0);
+            assert!(
+                power.abs() < 1e-12 * scale,
+                "{limiter:?}: energy rate {power} (scale {scale})"
+            );
+        }
     }
 
     /// The second law per pair, within [`COOLING_TOLERANCE`]: no pair makes a particle
