@@ -125,16 +125,22 @@ enum Cmd {
 /// 2 when the threads cannot be set, 1 on any other error (printed as `error: ...`).
 pub fn main() {
     let cli = Cli::parse();
-    if let Some(t) = cli.threads {
-        if let Err(e) = rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
-            .build_global()
-        {
-            eprintln!("error: cannot set {t} threads: {e}");
+    // The whole command runs on a worker of the pool, so that the parallel loops of every
+    // step start there and do not hand each loop to the pool from outside and wait for it
+    // (measured with one thread, chamber-air 50 x 50: 10 % of the run in the kernel's
+    // wake-ups before). The workers get a main thread's stack.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(cli.threads.unwrap_or(0))
+        .stack_size(64 << 20)
+        .build();
+    let pool = match pool {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: cannot set {:?} threads: {e}", cli.threads);
             std::process::exit(2);
         }
-    }
-    if let Err(e) = dispatch(cli.cmd) {
+    };
+    if let Err(e) = pool.install(|| dispatch(cli.cmd)) {
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }
