@@ -173,3 +173,154 @@ fn sweep_tabulates_against_the_reference() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("nn"));
     assert!(!bad_dir.join("particles.nn=1").exists());
 }
+
+/// Every bad value below is refused before anything is written: a non-zero exit, a message
+/// that names the key and says what was expected, and no output folder.
+#[test]
+fn bad_values_are_refused_by_key_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: &[(&str, &str, &str)] = &[
+        ("regions.0.p=nan", "regions[0].p", "finite"),
+        (
+            "materials.gas.eos.gamma=nan",
+            "materials.gas.eos.gamma",
+            "finite",
+        ),
+        (
+            "materials.gas.eos.gamma=1",
+            "materials.gas.eos.gamma",
+            "> 1",
+        ),
+        (
+            "materials.gas.eos.gamma=0",
+            "materials.gas.eos.gamma",
+            "> 1",
+        ),
+        (
+            "materials.gas.eos.gamma=-1.4",
+            "materials.gas.eos.gamma",
+            "> 1",
+        ),
+        ("time.output_times=[0.1,inf]", "time.output_times", "finite"),
+        ("scheme.conductivity=-1", "scheme.conductivity", ">= 0"),
+        ("smoothing.h_min=-1", "smoothing.h_min", ">= 0"),
+        ("smoothing.h_max=1e-9", "smoothing.h_max", "no neighbours"),
+        ("smoothing.neighbours=0", "smoothing.neighbours", ">= 2"),
+        ("time.dt_max=-1", "time.dt_max", ">= 0"),
+        ("time.max_steps=0", "time.max_steps", "at least 1"),
+        ("name=/tmp/blastsph-escape", "name", "letters, digits"),
+        ("name=../../x", "name", "letters, digits"),
+        ("name=", "name", "letters, digits"),
+        ("name=.hidden", "name", "letters, digits"),
+    ];
+    for (k, (set, key, expected)) in cases.iter().enumerate() {
+        let out_dir = dir.path().join(format!("out{k}"));
+        let out = blastsph()
+            .args(["run", "sod", "--quiet", "--set", set, "--out"])
+            .arg(&out_dir)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "--set {set}: {err}");
+        assert!(
+            err.contains(key) && err.contains(expected),
+            "--set {set}: expected `{key}` and `{expected}` in: {err}"
+        );
+        assert!(!out_dir.exists(), "--set {set} wrote {}", out_dir.display());
+    }
+    assert!(!std::path::Path::new("/tmp/blastsph-escape.pvd").exists());
+    // a region that states neither its pressure nor its energy, of a material without a
+    // default energy
+    let text =
+        String::from_utf8(blastsph().args(["show", "sod"]).output().unwrap().stdout).unwrap();
+    let bad = text.replacen("p = 0.1\n", "", 1);
+    assert_ne!(bad, text);
+    let path = dir.path().join("no_p.toml");
+    std::fs::write(&path, bad).unwrap();
+    let out = blastsph().arg("check").arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("regions[1].p") && err.contains("neither"),
+        "{err}"
+    );
+}
+
+/// A stop by `time.max_steps` says so in words (no particle is blamed).
+#[test]
+fn a_stop_by_max_steps_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = blastsph()
+        .args([
+            "run",
+            "sod",
+            "--quiet",
+            "--no-plots",
+            "--set",
+            "time.max_steps=5",
+        ])
+        .arg("--out")
+        .arg(dir.path().join("r"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("stopped at step 5") && err.contains("time.max_steps = 5"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("unphysical") && !err.contains("particle 0"),
+        "{err}"
+    );
+}
+
+/// Sweeps: a repeated value and too many runs are refused before any run; a reference run
+/// that fails is an error, with no ratios.
+#[test]
+fn sweeps_refuse_repeats_caps_and_a_failed_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = |args: &[&str], out: &std::path::Path| {
+        let mut c = blastsph();
+        c.args(["sweep", "sod"]).args(args).arg("--out").arg(out);
+        c.output().unwrap()
+    };
+    let out_dir = dir.path().join("repeat");
+    let out = sweep(
+        &["--param", "particles.n=100,200,100.0", "--jobs", "2"],
+        &out_dir,
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("repeats"), "{err}");
+    assert!(!out_dir.exists());
+    let out_dir = dir.path().join("cap");
+    let out = sweep(
+        &["--param", "particles.n=100:400:100", "--max-runs", "3"],
+        &out_dir,
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("--max-runs 3"), "{err}");
+    assert!(!out_dir.exists());
+    let out_dir = dir.path().join("failed-ref");
+    let out = sweep(
+        &[
+            "--param",
+            "particles.n=100,200",
+            "--reference",
+            "time.max_steps=2",
+        ],
+        &out_dir,
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("reference run") && err.contains("failed"),
+        "{err}"
+    );
+    assert!(!stdout.contains("relative to the reference"), "{stdout}");
+    let csv = std::fs::read_to_string(out_dir.join("sweep.csv")).unwrap();
+    assert!(!csv.contains("/ ref"), "{csv}");
+}

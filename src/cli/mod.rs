@@ -86,6 +86,9 @@ enum Cmd {
         /// Output folder (default runs/sweep-CASE).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Most runs a sweep may start (the reference included).
+        #[arg(long, default_value_t = 100)]
+        max_runs: usize,
     },
     /// Reproduce the paper's studies (sections 5 and 7) and write a report folder with
     /// report.md and the figures.
@@ -124,6 +127,13 @@ enum Cmd {
 /// Parses the command line, sets the worker threads and runs the subcommand. Exit codes:
 /// 2 when the threads cannot be set, 1 on any other error (printed as `error: ...`).
 pub fn main() {
+    // Rust ignores SIGPIPE, so that printing into a closed pipe (`blastsph cases | head`)
+    // panics; a command-line tool is expected to end quietly instead
+    #[cfg(unix)]
+    // SAFETY: restores the default disposition of one signal before any thread starts
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     // The whole command runs on a worker of the pool, so that the parallel loops of every
     // step start there and do not hand each loop to the pool from outside and wait for it
@@ -179,6 +189,7 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             set,
             jobs,
             out,
-        } => sweep::sweep(&case, &param, &reference, &set, jobs, out),
+            max_runs,
+        } => sweep::sweep(&case, &param, &reference, &set, jobs, out, max_runs),
     }
 }

@@ -36,11 +36,19 @@ pub fn sweep(
     set: &[String],
     jobs: Option<usize>,
     out: Option<PathBuf>,
+    max_runs: usize,
 ) -> anyhow::Result<()> {
     let src = CaseSource::resolve(case)?;
     let c = src.parse(set)?;
     let (key, values) = sweep::parse_values(param).map_err(anyhow::Error::msg)?;
     let points = points(&key, &values, reference, set);
+    if points.len() > max_runs {
+        anyhow::bail!(
+            "--param {param}: {} runs, more than --max-runs {max_runs}; raise --max-runs to \
+             run them all",
+            points.len()
+        );
+    }
     let cores = rayon::current_num_threads();
     let jobs = jobs.unwrap_or(cores).clamp(1, points.len());
     let threads = (cores / jobs).max(1);
@@ -53,6 +61,19 @@ pub fn sweep(
         out.display()
     ));
     let sums = sweep::run_all(&src, &points, &out, jobs, threads, &term)?;
+    if !reference.is_empty() && sums[0].status != blastsph::measure::summary::Status::Completed {
+        // no ratios against a run that did not finish: the table without them, then the error
+        let table = sweep::table(&points[1..], &sums[1..], None);
+        table.write(&out, "sweep")?;
+        anyhow::bail!(
+            "the reference run ({}) failed: {}; its output is in {}; the table in {} has no \
+             ratios",
+            reference.join(" "),
+            sums[0].error.as_deref().unwrap_or("no reason recorded"),
+            out.join(sweep::folder_name(&points[0].label)).display(),
+            out.join("sweep.md").display()
+        );
+    }
     let (refs, rest) = if reference.is_empty() {
         (None, &sums[..])
     } else {

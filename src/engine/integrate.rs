@@ -64,15 +64,31 @@ pub struct Counters {
     pub dt_under_resolved: u64,
 }
 
-/// A simulation that went unphysical: where and when.
+/// A simulation that went unphysical, where and when; or, with no position, one that
+/// stopped for a reason that belongs to no particle (`time.max_steps` reached).
 #[derive(Debug, Clone, thiserror::Error)]
-#[error("unphysical state at step {step}, t = {t:.6e} s: particle {id} at {position:?}: {what}")]
 pub struct Unphysical {
     pub step: u64,
     pub t: f64,
     pub id: u32,
+    /// The particle's position, m (empty: no particle is at fault).
     pub position: Vec<f64>,
     pub what: String,
+}
+
+impl std::fmt::Display for Unphysical {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (step, t, what) = (self.step, self.t, &self.what);
+        if self.position.is_empty() {
+            write!(f, "stopped at step {step}, t = {t:.6e} s: {what}")
+        } else {
+            write!(
+                f,
+                "unphysical state at step {step}, t = {t:.6e} s: particle {} at {:?}: {what}",
+                self.id, self.position
+            )
+        }
+    }
 }
 
 /// Everything the time loop needs; the state is public for observers and outputs.

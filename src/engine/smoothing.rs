@@ -34,8 +34,8 @@ pub enum SmoothingMode {
 #[serde(default, deny_unknown_fields)]
 pub struct SmoothingParams {
     pub mode: SmoothingMode,
-    /// Target neighbour count `N0` (self included); 0 = the paper's 5, 21, 57.
-    pub neighbours: usize,
+    /// Target neighbour count `N0` (self included); not given: the paper's 5, 21, 57.
+    pub neighbours: Option<usize>,
     /// Relative tolerance on the neighbour count (paper: 0.05).
     pub tolerance: f64,
     /// Most correction iterations per particle and step.
@@ -64,7 +64,7 @@ impl Default for SmoothingParams {
     fn default() -> Self {
         SmoothingParams {
             mode: SmoothingMode::Adaptive,
-            neighbours: 0,
+            neighbours: None,
             tolerance: 0.05,
             max_iterations: 4,
             shrink: 0.8,
@@ -79,11 +79,8 @@ impl Default for SmoothingParams {
 impl SmoothingParams {
     /// Target count for dimension `d`.
     pub fn target(&self, d: usize) -> usize {
-        if self.neighbours == 0 {
-            crate::physics::kernel::default_neighbours(d)
-        } else {
-            self.neighbours
-        }
+        self.neighbours
+            .unwrap_or_else(|| crate::physics::kernel::default_neighbours(d))
     }
 
     /// Clamps a proposed `h` to the per-step and absolute bounds; returns (h, bound hit).

@@ -53,6 +53,18 @@ pub fn parse_values(spec: &str) -> Result<(String, Vec<String>), String> {
     if values.is_empty() {
         return Err(format!("--param {spec}: no values"));
     }
+    // a repeated value would run twice into one folder (`1` and `1.0` are one value)
+    for (k, v) in values.iter().enumerate() {
+        let same = |w: &String| match (v.parse::<f64>(), w.parse::<f64>()) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => v == w,
+        };
+        if let Some(w) = values[..k].iter().find(|w| same(w)) {
+            return Err(format!(
+                "--param {spec}: the value `{v}` repeats `{w}`; give each value once"
+            ));
+        }
+    }
     Ok((key, values))
 }
 

@@ -72,6 +72,29 @@ impl CaseSource {
         if real.is_empty() {
             return Err(self.err("regions", "the regions produced no particle"));
         }
+        // a ceiling on h below the particles' own smoothing lengths leaves them without
+        // neighbours: the run would crawl on steps of 1e-14 s instead of stopping
+        let (h_min, h_max) = (case.smoothing.h_min, case.smoothing.h_max);
+        let smallest = real.iter().map(|s| s.h).fold(f64::INFINITY, f64::min);
+        if h_max > 0.0 && h_max < 0.5 * smallest {
+            return Err(self.err(
+                "smoothing.h_max",
+                format!(
+                    "h_max = {h_max:e} m is below half of the smallest initial smoothing \
+                     length ({smallest:e} m): the particles would have no neighbours"
+                ),
+            ));
+        }
+        let largest = real.iter().map(|s| s.h).fold(0.0, f64::max);
+        if h_min > 2.0 * largest {
+            return Err(self.err(
+                "smoothing.h_min",
+                format!(
+                    "h_min = {h_min:e} m is above twice the largest initial smoothing length \
+                     ({largest:e} m): every kernel would span many times its spacing"
+                ),
+            ));
+        }
         perturb(&mut real, case.particles.perturbation, case.particles.seed);
         if let Some(b) = &case.blast {
             deposit(&mut real, &arr::<D>(&b.center), b.energy, b.radius)

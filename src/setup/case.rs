@@ -75,6 +75,9 @@ impl CaseSource {
             });
         }
         let case = if overrides.is_empty() {
+            let tree: toml::Value =
+                toml::from_str(&self.text).map_err(|e| self.err("-", e.to_string()))?;
+            self.check_finite(&tree, &self.file)?;
             direct.unwrap()
         } else {
             self.with_overrides(overrides)?
@@ -83,6 +86,49 @@ impl CaseSource {
         self.expand_chamber(&mut case)?;
         self.validate(&case)?;
         Ok(case)
+    }
+}
+
+impl CaseSource {
+    /// Every number of the case's tree `v` is finite: TOML reads `nan` and `inf`, and no
+    /// key of a case takes them (a NaN pressure ran to the end and reported success). The
+    /// error names the first such key, as the validation does (`regions[0].p`); `file` is
+    /// the file name, or the file "after --set".
+    pub(super) fn check_finite(&self, v: &toml::Value, file: &str) -> Result<(), CaseError> {
+        match first_non_finite(v, String::new()) {
+            None => Ok(()),
+            Some((key, x)) => {
+                let mut e = self.err(&key, format!("expected a finite number, got {x}"));
+                e.file = file.to_string();
+                Err(e)
+            }
+        }
+    }
+}
+
+/// The key (in the validation's notation, `a.b[2].c`) and value of the first non-finite
+/// float in `v`, depth first in the tree's order.
+fn first_non_finite(v: &toml::Value, path: String) -> Option<(String, f64)> {
+    match v {
+        toml::Value::Float(x) if !x.is_finite() => Some((path, *x)),
+        toml::Value::Table(t) => t.iter().find_map(|(k, x)| {
+            let p = if path.is_empty() {
+                k.clone()
+            } else {
+                format!("{path}.{k}")
+            };
+            first_non_finite(x, p)
+        }),
+        toml::Value::Array(a) => a.iter().enumerate().find_map(|(i, x)| {
+            // an array of tables is indexed as `regions[0]`, a plain array as its key
+            let p = if x.is_table() {
+                format!("{path}[{i}]")
+            } else {
+                path.clone()
+            };
+            first_non_finite(x, p)
+        }),
+        _ => None,
     }
 }
 

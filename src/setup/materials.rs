@@ -27,6 +27,36 @@ impl CaseSource {
             };
             let mut m = Material::deserialize(merged).map_err(|e| self.err(&key, e.to_string()))?;
             m.name = name.clone();
+            use crate::physics::eos::EquationOfState;
+            m.eos
+                .check()
+                .map_err(|(k, msg)| self.err(&format!("{key}.eos.{k}"), msg))?;
+            if let Some(v) = m.rho0 {
+                if !(v > 0.0 && v.is_finite()) {
+                    return Err(self.err(
+                        &format!("{key}.rho0"),
+                        format!("expected a positive reference density in kg/m^3, got {v}"),
+                    ));
+                }
+            }
+            if let Some(e0) = m.e0 {
+                if !(e0 >= 0.0 && e0.is_finite()) {
+                    return Err(self.err(
+                        &format!("{key}.e0"),
+                        format!("expected a non-negative energy in J/kg, got {e0}"),
+                    ));
+                }
+            }
+            if let Some(x) = &m.explosive {
+                for (k, v) in [("velocity", x.velocity), ("e0", x.e0), ("p_cj", x.p_cj)] {
+                    if !(v > 0.0 && v.is_finite()) {
+                        return Err(self.err(
+                            &format!("{key}.explosive.{k}"),
+                            format!("expected a positive finite value, got {v}"),
+                        ));
+                    }
+                }
+            }
             match out.iter_mut().find(|x| x.name == *name) {
                 Some(slot) => *slot = m,
                 None => out.push(m),

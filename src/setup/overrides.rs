@@ -26,6 +26,7 @@ impl CaseSource {
                 message: m,
             })?;
         }
+        self.check_finite(&v, &format!("{} (after --set)", self.file))?;
         Case::deserialize(v).map_err(|e| {
             let message = e.to_string();
             CaseError {

@@ -54,6 +54,24 @@ impl CaseSource {
     /// Checks the whole case; the error is the first failing check.
     pub(super) fn validate(&self, c: &Case) -> Result<(), CaseError> {
         let d = c.dimension;
+        // the name becomes file and folder names (`runs/NAME`, `NAME.pvd`): a path, an
+        // empty or a hidden name would write outside the output folder or out of sight
+        let name_ok = !c.name.is_empty()
+            && !c.name.starts_with('.')
+            && c.name.len() <= 100
+            && c.name
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || matches!(ch, '.' | '_' | '-'));
+        if !name_ok {
+            return Err(self.err(
+                "name",
+                format!(
+                    "expected a name of letters, digits, `.`, `_` and `-` (at most 100, not \
+                     starting with `.`; it names the output files), got {:?}",
+                    c.name
+                ),
+            ));
+        }
         if !(1..=3).contains(&d) {
             return Err(self.err("dimension", format!("expected 1, 2 or 3, got {d}")));
         }
@@ -155,6 +173,18 @@ impl CaseSource {
         if t.output_times.iter().any(|&x| !(x >= 0.0 && x.is_finite())) {
             return Err(self.err("time.output_times", "expected times >= 0 in s"));
         }
+        if !(t.dt_max >= 0.0) {
+            return Err(self.err(
+                "time.dt_max",
+                format!(
+                    "expected a largest step >= 0 in s (0: none), got {}",
+                    t.dt_max
+                ),
+            ));
+        }
+        if t.max_steps == 0 {
+            return Err(self.err("time.max_steps", "expected at least 1 step"));
+        }
         if !(t.output_every >= 0.0) {
             return Err(self.err("time.output_every", "expected a non-negative interval in s"));
         }
@@ -226,6 +256,36 @@ impl CaseSource {
             return Err(self.err(
                 "smoothing",
                 "expected 0 < shrink <= 1 <= grow and tolerance >= 0",
+            ));
+        }
+        if sm.neighbours.is_some_and(|n| n < 2) {
+            return Err(self.err(
+                "smoothing.neighbours",
+                format!(
+                    "expected a neighbour count >= 2 (self included; leave the key out for the \
+                     paper's 5, 21, 57), got {}",
+                    sm.neighbours.unwrap_or(0)
+                ),
+            ));
+        }
+        if sm.max_iterations == 0 {
+            return Err(self.err("smoothing.max_iterations", "expected at least 1 iteration"));
+        }
+        for (k, v) in [("smoothing.h_min", sm.h_min), ("smoothing.h_max", sm.h_max)] {
+            if !(v >= 0.0) {
+                return Err(self.err(
+                    k,
+                    format!("expected a length >= 0 in m (0: no bound), got {v}"),
+                ));
+            }
+        }
+        if sm.h_max > 0.0 && sm.h_min > sm.h_max {
+            return Err(self.err(
+                "smoothing.h_min",
+                format!(
+                    "expected h_min <= h_max, got {} > {} (m)",
+                    sm.h_min, sm.h_max
+                ),
             ));
         }
         Ok(())
@@ -307,6 +367,16 @@ impl CaseSource {
             ));
         }
         let mat = mats.iter().find(|m| m.name == r.material).unwrap();
+        if r.p.is_none() && r.e.is_none() && mat.e0.is_none() {
+            return Err(self.err(
+                &key("p"),
+                format!(
+                    "region `{}` gives neither `p` (Pa) nor `e` (J/kg), and material `{}` has \
+                     no default energy `e0`: give one",
+                    r.name, mat.name
+                ),
+            ));
+        }
         if r.rho.is_none() && mat.rho0.is_none() {
             return Err(self.err(
                 &key("rho"),

@@ -1,6 +1,6 @@
 //! Ideal (gamma-law) gas, eq. (3): air.
 
-use crate::physics::eos::EquationOfState;
+use crate::physics::eos::{positive_above, EquationOfState};
 
 /// Ideal gas, eq. (3): p = (gamma - 1) rho e.
 ///
@@ -20,6 +20,10 @@ impl Default for IdealGas {
 }
 
 impl EquationOfState for IdealGas {
+    fn check(&self) -> Result<(), (&'static str, String)> {
+        positive_above("gamma", self.gamma, 1.0)
+    }
+
     /// A gas: an ideal gas (air).
     #[inline]
     fn is_gas(&self) -> bool {

@@ -1,6 +1,6 @@
 //! Jones-Wilkins-Lee (JWL) EOS, eq. (2): TNT detonation products.
 
-use crate::physics::eos::EquationOfState;
+use crate::physics::eos::{positive_above, EquationOfState};
 
 /// JWL equation of state, eq. (2) (Dobratz 1981), with eta = rho / rho0:
 ///
@@ -43,6 +43,20 @@ impl Default for Jwl {
 }
 
 impl EquationOfState for Jwl {
+    fn check(&self) -> Result<(), (&'static str, String)> {
+        for (k, v) in [
+            ("a", self.a),
+            ("b", self.b),
+            ("r1", self.r1),
+            ("r2", self.r2),
+            ("omega", self.omega),
+            ("rho0", self.rho0),
+        ] {
+            positive_above(k, v, 0.0)?;
+        }
+        Ok(())
+    }
+
     /// A gas: detonation products.
     #[inline]
     fn is_gas(&self) -> bool {

@@ -1,6 +1,6 @@
 //! Water, Mie-Grueneisen EOS with a cubic Us-Up Hugoniot, eqs. (5)/(6).
 
-use crate::physics::eos::EquationOfState;
+use crate::physics::eos::{non_negative, positive_above, EquationOfState};
 
 /// Mie-Grueneisen EOS, eqs. (5)/(6), with mu = rho/rho0 - 1 and E = rho0 e the
 /// internal energy per unit *reference* volume (Pa), as the paper states below (6):
@@ -70,6 +70,12 @@ impl MieGruneisen {
 }
 
 impl EquationOfState for MieGruneisen {
+    fn check(&self) -> Result<(), (&'static str, String)> {
+        positive_above("rho0", self.rho0, 0.0)?;
+        positive_above("c0", self.c0, 0.0)?;
+        non_negative("gamma0", self.gamma0)
+    }
+
     /// Not a gas: a liquid.
     #[inline]
     fn is_gas(&self) -> bool {

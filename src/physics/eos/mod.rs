@@ -32,8 +32,8 @@
 //! # Adding a new EOS
 //!
 //! 1. one new file `src/physics/eos/<name>.rs` with a struct implementing
-//!    [`EquationOfState`] (all of its methods: the pressure, the sound speed and whether
-//!    it is a gas), with the same derives/serde attributes as the others
+//!    [`EquationOfState`] (the pressure, the sound speed, whether it is a gas, and the
+//!    ranges of its coefficients in `check`), with the same derives/serde attributes as the others
 //!    (`#[serde(default, deny_unknown_fields)]`) and a `Default` holding the reference
 //!    values;
 //! 2. one entry `<Struct> in <name>` (with its doc line) in the `registry!` list below:
@@ -56,6 +56,34 @@ pub trait EquationOfState {
     /// counted as a clamp.
     fn is_inert(&self) -> bool {
         false
+    }
+    /// Whether the coefficients make a model that can run (for the case reader): `Err`
+    /// names the coefficient and says what was expected (an ideal gas with `gamma <= 1`
+    /// has no internal energy that gives a positive pressure).
+    fn check(&self) -> Result<(), (&'static str, String)> {
+        Ok(())
+    }
+}
+
+/// `Ok` when `v > lo`, else the error of [`EquationOfState::check`] for coefficient `k`.
+pub(crate) fn positive_above(
+    k: &'static str,
+    v: f64,
+    lo: f64,
+) -> Result<(), (&'static str, String)> {
+    if v > lo && v.is_finite() {
+        Ok(())
+    } else {
+        Err((k, format!("expected a finite value > {lo}, got {v}")))
+    }
+}
+
+/// `Ok` when `v >= 0`, else the error of [`EquationOfState::check`] for coefficient `k`.
+pub(crate) fn non_negative(k: &'static str, v: f64) -> Result<(), (&'static str, String)> {
+    if v >= 0.0 && v.is_finite() {
+        Ok(())
+    } else {
+        Err((k, format!("expected a finite value >= 0, got {v}")))
     }
 }
 
@@ -107,6 +135,12 @@ macro_rules! registry {
             fn is_inert(&self) -> bool {
                 match self {
                     $(Eos::$model(m) => m.is_inert(),)*
+                }
+            }
+
+            fn check(&self) -> Result<(), (&'static str, String)> {
+                match self {
+                    $(Eos::$model(m) => m.check(),)*
                 }
             }
         }

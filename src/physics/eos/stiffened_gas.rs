@@ -1,6 +1,6 @@
 //! Stiffened gas (Saurel & Abgrall 1999): a liquid model, water by default.
 
-use crate::physics::eos::EquationOfState;
+use crate::physics::eos::{non_negative, positive_above, EquationOfState};
 
 /// Stiffened gas: p = (gamma - 1) rho e - gamma p_inf, c^2 = gamma (p + p_inf) / rho.
 ///
@@ -35,6 +35,11 @@ impl Default for StiffenedGas {
 }
 
 impl EquationOfState for StiffenedGas {
+    fn check(&self) -> Result<(), (&'static str, String)> {
+        positive_above("gamma", self.gamma, 1.0)?;
+        non_negative("p_inf", self.p_inf)
+    }
+
     /// Not a gas: a liquid model (water), see the struct documentation.
     #[inline]
     fn is_gas(&self) -> bool {

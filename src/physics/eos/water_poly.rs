@@ -1,6 +1,6 @@
 //! Water, polynomial EOS of Chisum & Shin (1997), eqs. (7)/(8): the default water model.
 
-use crate::physics::eos::EquationOfState;
+use crate::physics::eos::{positive_above, EquationOfState};
 
 /// Polynomial water EOS, eqs. (7)/(8) (Chisum & Shin 1997, fit to Steinberg's
 /// Hugoniot), with mu = rho/rho0 - 1 and e per unit mass:
@@ -63,6 +63,11 @@ impl WaterPoly {
 }
 
 impl EquationOfState for WaterPoly {
+    fn check(&self) -> Result<(), (&'static str, String)> {
+        positive_above("rho0", self.rho0, 0.0)?;
+        positive_above("a1", self.a1, 0.0)
+    }
+
     /// Not a gas: a liquid.
     #[inline]
     fn is_gas(&self) -> bool {

@@ -117,6 +117,12 @@ impl SchemeParams {
         if !(self.alpha >= 0.0 && self.beta >= 0.0 && self.eta > 0.0) {
             return err("scheme", "expected alpha >= 0, beta >= 0, eta > 0".into());
         }
+        if !(self.conductivity >= 0.0 && self.conductivity.is_finite()) {
+            return err(
+                "scheme.conductivity",
+                format!("expected a coefficient >= 0, got {}", self.conductivity),
+            );
+        }
         if !(self.shock_slope >= 0.0 && self.shock_slope.is_finite()) {
             return err("scheme.shock_slope", "expected a finite number >= 0".into());
         }
