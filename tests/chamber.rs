@@ -42,7 +42,7 @@ fn runs() -> (Summary, Vec<Summary>) {
     let jobs = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .clamp(1, 4);
-    let mut s = sweep::run_all(&src, &points, &out, jobs, threads, &NoObserver).unwrap();
+    let mut s = sweep::run_all(&src, &points, &out, jobs, threads, false, &NoObserver).unwrap();
     let _ = std::fs::remove_dir_all(&out);
     let air = s.remove(0);
     (air, s)
@@ -210,7 +210,7 @@ fn split_run(density: &str) {
         label: "split".into(),
         overrides,
     }];
-    let s = sweep::run_all(&src, &points, &out, 1, 1, &NoObserver)
+    let s = sweep::run_all(&src, &points, &out, 1, 1, false, &NoObserver)
         .unwrap()
         .remove(0);
     let _ = std::fs::remove_dir_all(&out);
@@ -253,7 +253,7 @@ fn perturbed_runs(case: &str, cells: usize, end: Option<f64>, extra: &[&str]) ->
             }
         })
         .collect();
-    let s = sweep::run_all(&src, &points, &out, 2, 1, &NoObserver).unwrap();
+    let s = sweep::run_all(&src, &points, &out, 2, 1, false, &NoObserver).unwrap();
     let _ = std::fs::remove_dir_all(&out);
     for r in &s {
         assert_eq!(r.status, Status::Completed, "{:?}", r.error);

@@ -324,3 +324,68 @@ fn sweeps_refuse_repeats_caps_and_a_failed_reference() {
     let csv = std::fs::read_to_string(out_dir.join("sweep.csv")).unwrap();
     assert!(!csv.contains("/ ref"), "{csv}");
 }
+
+/// A run owns its folder: a second run into it is refused (its files untouched) unless
+/// `--overwrite`, which replaces exactly the files of the manifest; a file the program did
+/// not write blocks the run and is kept.
+#[test]
+fn a_used_output_folder_is_refused_unless_overwritten() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let run = |extra: &[&str]| {
+        blastsph()
+            .args([
+                "run",
+                "sod",
+                "--quiet",
+                "--no-plots",
+                "--set",
+                "particles.n=200",
+            ])
+            .args(extra)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    assert!(run(&[]).status.success());
+    let manifest = std::fs::read_to_string(out.join("blastsph-manifest.txt")).unwrap();
+    for f in [
+        "final.csv",
+        "gauges.csv",
+        "history.csv",
+        "summary.json",
+        "sod.pvd",
+    ] {
+        assert!(manifest.lines().any(|l| l == f), "{f} not in {manifest}");
+    }
+    let before = std::fs::read(out.join("final.csv")).unwrap();
+    let second = run(&["--set", "time.end=0.1"]);
+    let err = String::from_utf8_lossy(&second.stderr);
+    assert_eq!(second.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("--overwrite") && err.contains("earlier run"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(out.join("final.csv")).unwrap(), before);
+    // overwritten: a new run, with no file of the first left (it had two snapshots, this
+    // one stops at the first output time)
+    let third = run(&["--overwrite", "--set", "time.end=0.01"]);
+    assert!(
+        third.status.success(),
+        "{}",
+        String::from_utf8_lossy(&third.stderr)
+    );
+    assert_ne!(std::fs::read(out.join("final.csv")).unwrap(), before);
+    assert!(!out.join("snap_0001.vtu").exists());
+    // a foreign file: refused even with --overwrite, and kept
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let fourth = run(&["--overwrite"]);
+    let err = String::from_utf8_lossy(&fourth.stderr);
+    assert_eq!(fourth.status.code(), Some(1), "{err}");
+    assert!(err.contains("notes.txt"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
+}

@@ -49,6 +49,10 @@ enum Cmd {
         /// Do not draw the PNG figures.
         #[arg(long)]
         no_plots: bool,
+        /// Replace an earlier run's files in the output folder (only those its manifest
+        /// `blastsph-manifest.txt` names); without it a used folder is refused.
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Draw the PNG figures of a finished run from its output folder.
     Plot { dir: PathBuf },
@@ -67,29 +71,7 @@ enum Cmd {
     ///
     /// Example: `blastsph sweep chamber-contact --param chamber.water=0.4,0.8,1.0,1.4,1.8
     /// --reference chamber.water=0`
-    Sweep {
-        /// Built-in case name or case file.
-        case: String,
-        /// `KEY=v1,v2,...` or `KEY=start:stop:step` (inclusive).
-        #[arg(long)]
-        param: String,
-        /// Overrides of the reference run every value is normalised to (e.g.
-        /// `chamber.water=0`); repeatable. Without it nothing is normalised.
-        #[arg(long = "reference", value_name = "KEY=VALUE")]
-        reference: Vec<String>,
-        /// Overrides applied to every run, e.g. `--set chamber.cells=50` (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Runs at a time (default: one per core).
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// Output folder (default runs/sweep-CASE).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Most runs a sweep may start (the reference included).
-        #[arg(long, default_value_t = 100)]
-        max_runs: usize,
-    },
+    Sweep(sweep::SweepArgs),
     /// Reproduce the paper's studies (sections 5 and 7) and write a report folder with
     /// report.md and the figures.
     Paper {
@@ -108,6 +90,10 @@ enum Cmd {
         /// Runs at a time (default: one per core).
         #[arg(long)]
         jobs: Option<usize>,
+        /// Replace an earlier run's files in the output folder (only those its manifest
+        /// `blastsph-manifest.txt` names); without it a used folder is refused.
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Measure throughput on 2D lattices and on the built-in cases (particle-steps/s, pair
     /// interactions/s, time by phase, memory per particle).
@@ -169,7 +155,8 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             quiet,
             no_snapshots,
             no_plots,
-        } => run::run(&case, &set, out, quiet, !no_snapshots, !no_plots),
+            overwrite,
+        } => run::run(&case, &set, out, quiet, !no_snapshots, !no_plots, overwrite),
         Cmd::Bench {
             n,
             steps,
@@ -181,15 +168,8 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             quick,
             chamber_only,
             jobs,
-        } => paper::paper(out, set, quick, chamber_only, jobs),
-        Cmd::Sweep {
-            case,
-            param,
-            reference,
-            set,
-            jobs,
-            out,
-            max_runs,
-        } => sweep::sweep(&case, &param, &reference, &set, jobs, out, max_runs),
+            overwrite,
+        } => paper::paper(out, set, quick, chamber_only, jobs, overwrite),
+        Cmd::Sweep(args) => sweep::sweep(&args),
     }
 }

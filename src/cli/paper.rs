@@ -11,6 +11,7 @@ pub fn paper(
     quick: bool,
     chamber_only: bool,
     jobs: Option<usize>,
+    overwrite: bool,
 ) -> anyhow::Result<()> {
     let mut chamber_set = Vec::new();
     if quick {
@@ -25,6 +26,7 @@ pub fn paper(
         jobs,
         threads: (cores / jobs).max(1),
         chamber_only,
+        overwrite,
     };
     let report = paper::reproduce(&opts, &Terminal::new())?;
     println!("report: {}", report.display());

@@ -15,6 +15,7 @@ pub fn run(
     quiet: bool,
     snapshots: bool,
     plots: bool,
+    overwrite: bool,
 ) -> anyhow::Result<()> {
     let src = CaseSource::resolve(case)?;
     let c = src.parse(set)?;
@@ -23,6 +24,7 @@ pub fn run(
         quiet,
         snapshots,
         plots,
+        overwrite,
     };
     let term = Terminal::new();
     let summary = match c.dimension {

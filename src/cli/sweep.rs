@@ -6,6 +6,36 @@ use blastsph::job::sweep::{self, Point};
 use blastsph::setup::case::CaseSource;
 use std::path::PathBuf;
 
+/// The arguments of `blastsph sweep`.
+#[derive(clap::Args)]
+pub struct SweepArgs {
+    /// Built-in case name or case file.
+    pub case: String,
+    /// `KEY=v1,v2,...` or `KEY=start:stop:step` (inclusive).
+    #[arg(long)]
+    pub param: String,
+    /// Overrides of the reference run every value is normalised to (e.g.
+    /// `chamber.water=0`); repeatable. Without it nothing is normalised.
+    #[arg(long = "reference", value_name = "KEY=VALUE")]
+    pub reference: Vec<String>,
+    /// Overrides applied to every run, e.g. `--set chamber.cells=50` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Runs at a time (default: one per core).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Output folder (default runs/sweep-CASE).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Most runs a sweep may start (the reference included).
+    #[arg(long, default_value_t = 100)]
+    pub max_runs: usize,
+    /// Replace an earlier run's files in the output folder (only those its manifest
+    /// `blastsph-manifest.txt` names); without it a used folder is refused.
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
 /// The points of a sweep: the reference first (when given), then one per value.
 fn points(key: &str, values: &[String], reference: &[String], set: &[String]) -> Vec<Point> {
     let mut points = Vec::new();
@@ -29,15 +59,18 @@ fn points(key: &str, values: &[String], reference: &[String], set: &[String]) ->
 }
 
 /// Runs the sweep, writes its tables and prints them.
-pub fn sweep(
-    case: &str,
-    param: &str,
-    reference: &[String],
-    set: &[String],
-    jobs: Option<usize>,
-    out: Option<PathBuf>,
-    max_runs: usize,
-) -> anyhow::Result<()> {
+pub fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
+    let SweepArgs {
+        case,
+        param,
+        reference,
+        set,
+        jobs,
+        out,
+        max_runs,
+        overwrite,
+    } = args;
+    let (jobs, out, max_runs, overwrite) = (*jobs, out.clone(), *max_runs, *overwrite);
     let src = CaseSource::resolve(case)?;
     let c = src.parse(set)?;
     let (key, values) = sweep::parse_values(param).map_err(anyhow::Error::msg)?;
@@ -60,7 +93,7 @@ pub fn sweep(
         points.len(),
         out.display()
     ));
-    let sums = sweep::run_all(&src, &points, &out, jobs, threads, &term)?;
+    let sums = sweep::run_all(&src, &points, &out, jobs, threads, overwrite, &term)?;
     if !reference.is_empty() && sums[0].status != blastsph::measure::summary::Status::Completed {
         // no ratios against a run that did not finish: the table without them, then the error
         let table = sweep::table(&points[1..], &sums[1..], None);

@@ -11,6 +11,19 @@ use crate::measure::verify::{self, GaugePeak};
 use crate::output::{csv, files};
 use crate::setup::schema::Case;
 
+/// The files of [`write`] whose names do not depend on the run (besides `NAME.pvd`):
+/// claimed in the output folder's manifest before the first step.
+pub(crate) const FILES: [&str; 8] = [
+    "gauges.csv",
+    "history.csv",
+    "final.csv",
+    "failed_state.csv",
+    "summary.json",
+    "equilibrium.csv",
+    "peaks.csv",
+    "snapshots.csv",
+];
+
 /// Writes the run's files and returns its summary (also written as `summary.json`).
 pub(crate) fn write<const D: usize>(
     r: &Running<D>,
@@ -25,13 +38,12 @@ pub(crate) fn write<const D: usize>(
     let gp: Vec<Vec<f64>> = g.traces.iter().map(|t| t.p.clone()).collect();
     files::write_gauges_csv(&out.join("gauges.csv"), &gnames, &g.times, &gp)?;
     csv::write_history(&out.join("history.csv"), &r.history)?;
-    let (state_file, stale) = if error.is_some() {
-        ("failed_state.csv", "final.csv")
+    // the folder held none of an earlier run's files (crate::output::folder)
+    let state_file = if error.is_some() {
+        "failed_state.csv"
     } else {
-        ("final.csv", "failed_state.csv")
+        "final.csv"
     };
-    // a file left by an earlier run into the same folder must not pass for this run's
-    let _ = std::fs::remove_file(out.join(stale));
     files::write_particles_csv(&out.join(state_file), &r.sim.particles, &r.names)?;
     let mut summary = summary(r, case, opts, wall, error);
     if let Some(w) = &r.watch {

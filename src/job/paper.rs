@@ -36,6 +36,9 @@ pub struct PaperOptions {
     pub threads: usize,
     /// Leave out the 1D verification runs (slabs, underwater explosion).
     pub chamber_only: bool,
+    /// Replace the files of an earlier reproduction's runs (see
+    /// [`crate::output::folder`]); without it a used run folder is refused.
+    pub overwrite: bool,
 }
 
 struct Job {
@@ -149,7 +152,14 @@ fn run_jobs(
         .iter()
         .map(|&k| (src_of(jobs[k].case), jobs[k].point.clone()))
         .collect();
-    let res = sweep::run_many(&runs, &opts.out.join("runs"), opts.jobs, opts.threads, obs)?;
+    let res = sweep::run_many(
+        &runs,
+        &opts.out.join("runs"),
+        opts.jobs,
+        opts.threads,
+        opts.overwrite,
+        obs,
+    )?;
     let mut summaries: Vec<Option<Summary>> = vec![None; jobs.len()];
     for (k, s) in order.into_iter().zip(res) {
         summaries[k] = Some(s);

@@ -14,6 +14,7 @@ use crate::measure::mixing::{self, ResolutionSummary, StraySample};
 use crate::measure::summary::Summary;
 use crate::output::csv::{self, HistoryRow};
 use crate::output::files;
+use crate::output::folder::OutputFolder;
 use crate::setup::build::Built;
 use crate::setup::schema::Case;
 use std::path::{Path, PathBuf};
@@ -33,6 +34,9 @@ pub struct RunOptions {
     pub snapshots: bool,
     /// Draw the PNG figures at the end.
     pub plots: bool,
+    /// Replace the files of an earlier run in `out` (only those its manifest names,
+    /// [`crate::output::folder`]); without it a used folder is refused.
+    pub overwrite: bool,
 }
 
 /// What a finished (or failed) run leaves for the caller.
@@ -62,13 +66,15 @@ pub fn run_with<const D: usize>(
         output_times,
         ..
     } = built;
-    std::fs::create_dir_all(&opts.out)
-        .map_err(|e| anyhow::anyhow!("cannot create output folder {}: {e}", opts.out.display()))?;
+    // the folder is claimed (and found writable) before the first step
+    let mut fixed: Vec<String> = outputs::FILES.iter().map(|s| s.to_string()).collect();
+    fixed.push(format!("{}.pvd", case.name));
+    let folder = OutputFolder::claim(&opts.out, opts.overwrite, fixed)?;
     if !opts.quiet {
         obs.started(&case.name, case.time.end);
     }
     let started = Instant::now();
-    let mut r = Running::new(sim, &case, gauges);
+    let mut r = Running::new(sim, &case, gauges, folder);
     let error = time_loop(&mut r, &case, &output_times, opts, obs)?;
     if !opts.quiet {
         obs.finished();
@@ -80,6 +86,9 @@ pub fn run_with<const D: usize>(
             obs.message(&format!("warning: figures not written: {e}"));
         }
     }
+    r.folder
+        .finish()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", opts.out.display()))?;
     Ok(RunReport {
         sim: r.sim,
         times: r.gauges.times,
@@ -112,6 +121,8 @@ pub(crate) struct Running<const D: usize> {
     pub resolution: ResolutionSummary,
     /// Whether the run holds gas and water, so that stray gas is counted.
     stray: bool,
+    /// The output folder and its manifest.
+    pub folder: OutputFolder,
 }
 
 impl<const D: usize> Running<D> {
@@ -120,6 +131,7 @@ impl<const D: usize> Running<D> {
         mut sim: Simulation<D>,
         case: &Case,
         gauge_pts: Vec<(String, crate::vector::Vector<D>, Option<Vec<bool>>)>,
+        folder: OutputFolder,
     ) -> Self {
         let names: Vec<String> = sim.materials.iter().map(|m| m.name.clone()).collect();
         sim.evaluate();
@@ -156,6 +168,7 @@ impl<const D: usize> Running<D> {
             pair_count: 0,
             resolution,
             stray,
+            folder,
         }
     }
 
@@ -195,6 +208,17 @@ impl<const D: usize> Running<D> {
                 .stray_particles
                 .push(StraySample { t: sim.t, count });
         }
+        // the snapshot's files go into the manifest before they are written
+        let mut names = Vec::new();
+        match D {
+            1 => names.push(format!("profile_{k:04}.csv")),
+            2 => names.push(format!("particles_{k:04}.csv")),
+            _ => {}
+        }
+        if opts.snapshots {
+            names.push(format!("snap_{k:04}.vtu"));
+        }
+        self.folder.add(names)?;
         if D == 1 {
             let exact = case.reference.as_ref().and_then(|r| r.exact_1d(sim.t));
             csv::write_profile(

@@ -85,6 +85,7 @@ pub fn run_point(
     out: &Path,
     quiet: bool,
     plots: bool,
+    overwrite: bool,
     obs: &dyn RunObserver,
 ) -> anyhow::Result<Summary> {
     let c = src.parse(overrides)?;
@@ -93,6 +94,7 @@ pub fn run_point(
         quiet,
         snapshots: true,
         plots,
+        overwrite,
     };
     Ok(match c.dimension {
         1 => run::run_with(src.build::<1>(&c)?, &opts, obs)?.summary,
@@ -102,18 +104,20 @@ pub fn run_point(
 }
 
 /// Runs `points` (and the reference, when given, first in the list) `jobs` at a time,
-/// each with `threads` worker threads, reporting each run's start and end to `obs`.
-/// Returns the summaries in order.
+/// each with `threads` worker threads, reporting each run's start and end to `obs`; with
+/// `overwrite` a run replaces an earlier run's files in its folder
+/// ([`crate::output::folder`]). Returns the summaries in order.
 pub fn run_all(
     src: &CaseSource,
     points: &[Point],
     out: &Path,
     jobs: usize,
     threads: usize,
+    overwrite: bool,
     obs: &dyn RunObserver,
 ) -> anyhow::Result<Vec<Summary>> {
     let runs: Vec<(&CaseSource, Point)> = points.iter().map(|p| (src, p.clone())).collect();
-    run_many(&runs, out, jobs, threads, obs)
+    run_many(&runs, out, jobs, threads, overwrite, obs)
 }
 
 /// [`run_all`] for runs of different cases: one pool, the runs taken in the given order.
@@ -122,11 +126,14 @@ pub fn run_many(
     out: &Path,
     jobs: usize,
     threads: usize,
+    overwrite: bool,
     obs: &dyn RunObserver,
 ) -> anyhow::Result<Vec<Summary>> {
     // check every point's case first: a typo must not cost the runs before it
     for (src, p) in runs {
         src.parse(&p.overrides)?;
+        // and every run's folder: a used one must not be found after the runs before it
+        crate::output::folder::OutputFolder::check(&out.join(folder_name(&p.label)), overwrite)?;
     }
     std::fs::create_dir_all(out)?;
     let jobs = jobs.max(1);
@@ -153,9 +160,9 @@ pub fn run_many(
                         dir.display()
                     ));
                     let r = match &pool {
-                        Ok(pool) => {
-                            pool.install(|| run_point(src, &p.overrides, &dir, true, true, obs))
-                        }
+                        Ok(pool) => pool.install(|| {
+                            run_point(src, &p.overrides, &dir, true, true, overwrite, obs)
+                        }),
                         Err(e) => Err(anyhow::anyhow!("cannot start worker threads: {e}")),
                     };
                     if let Ok(v) = &r {

@@ -10,7 +10,8 @@ use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 /// Writes a file atomically: the closure writes to `NAME.tmp`, which is renamed to `NAME`
-/// only when everything succeeded; on error the temporary file is removed.
+/// only when everything succeeded; on error the temporary file is removed and the error
+/// names the file (`cannot write PATH: ...`).
 pub fn write_atomic<F>(path: &Path, f: F) -> io::Result<()>
 where
     F: FnOnce(&mut BufWriter<File>) -> io::Result<()>,
@@ -27,10 +28,10 @@ where
         w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
         fs::rename(&tmp, path)
     })();
-    if res.is_err() {
+    res.map_err(|e| {
         let _ = fs::remove_file(&tmp);
-    }
-    res
+        io::Error::new(e.kind(), format!("cannot write {}: {e}", path.display()))
+    })
 }
 
 const AXES: [&str; 3] = ["x", "y", "z"];

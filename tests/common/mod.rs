@@ -15,6 +15,7 @@ pub fn run_source<const D: usize>(src: &CaseSource, set: &[&str]) -> RunReport<D
         quiet: true,
         snapshots: false,
         plots: false,
+        overwrite: false,
     };
     let r = run(src.build::<D>(&c).unwrap(), &opts).unwrap();
     assert!(r.error.is_none(), "{}: {:?}", src.file, r.error);
