@@ -389,3 +389,46 @@ fn a_used_output_folder_is_refused_unless_overwritten() {
         "mine"
     );
 }
+
+/// SIGINT / SIGTERM stop a real run after a whole step: exit 130 / 143, and the records so
+/// far are written (`gauges.csv`, `history.csv`, `summary.json` with `status =
+/// "interrupted"`, the state as `interrupted_state.csv`).
+#[cfg(unix)]
+#[test]
+fn a_signal_stops_a_run_and_keeps_its_records() {
+    for (sig, code) in [("-INT", 130), ("-TERM", 143)] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("run");
+        // a run of minutes: 20 000 particles in the shock tube
+        let child = blastsph()
+            .args(["run", "sod", "--quiet", "--no-plots", "--no-snapshots"])
+            .args(["--set", "particles.n=20000", "--out"])
+            .arg(&out)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        let killed = Command::new("kill")
+            .args([sig, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let res = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&res.stderr);
+        assert_eq!(res.status.code(), Some(code), "{sig}: {err}");
+        assert!(err.contains("interrupted"), "{err}");
+        let s: Summary =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(s.status.as_str(), "interrupted");
+        assert!(s.steps > 0, "{sig}: no step before the signal");
+        let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+        let gauges = std::fs::read_to_string(out.join("gauges.csv")).unwrap();
+        // a header, the initial state and one row per step
+        assert_eq!(history.lines().count() as u64, s.steps + 2, "{sig}");
+        assert_eq!(gauges.lines().count() as u64, s.steps + 2, "{sig}");
+        assert!(out.join("interrupted_state.csv").exists());
+        assert!(!out.join("final.csv").exists());
+    }
+}

@@ -111,14 +111,19 @@ enum Cmd {
 }
 
 /// Parses the command line, sets the worker threads and runs the subcommand. Exit codes:
-/// 2 when the threads cannot be set, 1 on any other error (printed as `error: ...`).
+/// 2 when the threads cannot be set, 130 / 143 when SIGINT / SIGTERM stopped it (after
+/// the records so far were written), 1 on any other error (printed as `error: ...`).
 pub fn main() {
     // Rust ignores SIGPIPE, so that printing into a closed pipe (`blastsph cases | head`)
     // panics; a command-line tool is expected to end quietly instead
     #[cfg(unix)]
-    // SAFETY: restores the default disposition of one signal before any thread starts
+    // SAFETY: sets the disposition of three signals before any thread starts; the handler
+    // only touches atomics and calls `_exit`, both async-signal-safe
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+        let handler = on_stop_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
+        libc::signal(libc::SIGINT, handler);
+        libc::signal(libc::SIGTERM, handler);
     }
     let cli = Cli::parse();
     // The whole command runs on a worker of the pool, so that the parallel loops of every
@@ -136,9 +141,26 @@ pub fn main() {
             std::process::exit(2);
         }
     };
-    if let Err(e) = pool.install(|| dispatch(cli.cmd)) {
+    let result = pool.install(|| dispatch(cli.cmd));
+    if let Err(e) = &result {
         eprintln!("error: {e:#}");
+    }
+    if let Some(sig) = blastsph::job::interrupt::requested() {
+        // stopped by a signal after writing what it had: 128 + the signal, as a shell does
+        std::process::exit(128 + sig);
+    }
+    if result.is_err() {
         std::process::exit(1);
+    }
+}
+
+/// SIGINT / SIGTERM: the first asks the run to stop after its step and write its records
+/// ([`blastsph::job::interrupt`]); a second exits at once.
+#[cfg(unix)]
+extern "C" fn on_stop_signal(sig: libc::c_int) {
+    if blastsph::job::interrupt::request(sig) {
+        // SAFETY: `_exit` is async-signal-safe
+        unsafe { libc::_exit(128 + sig) };
     }
 }
 

@@ -39,6 +39,14 @@ pub fn run(
 /// The summary of a completed run; a failed run's summary is printed and its error
 /// returned.
 fn finish<const D: usize>(r: RunReport<D>) -> anyhow::Result<Summary> {
+    if r.interrupted.is_some() {
+        print_summary(&r.summary, Path::new(&r.summary.output_folder));
+        let e = r.error.expect("an interrupted run has its reason");
+        return Err(e).context(
+            "the run was interrupted; what it had is in the output folder \
+             (interrupted_state.csv, gauges.csv, history.csv, summary.json)",
+        );
+    }
     if let Some(e) = r.error {
         print_summary(&r.summary, Path::new(&r.summary.output_folder));
         return Err(e).context("the simulation stopped; what it had is in the output folder (failed_state.csv, gauges.csv, summary.json)");

@@ -13,11 +13,12 @@ use crate::setup::schema::Case;
 
 /// The files of [`write`] whose names do not depend on the run (besides `NAME.pvd`):
 /// claimed in the output folder's manifest before the first step.
-pub(crate) const FILES: [&str; 8] = [
+pub(crate) const FILES: [&str; 9] = [
     "gauges.csv",
     "history.csv",
     "final.csv",
     "failed_state.csv",
+    "interrupted_state.csv",
     "summary.json",
     "equilibrium.csv",
     "peaks.csv",
@@ -39,10 +40,10 @@ pub(crate) fn write<const D: usize>(
     files::write_gauges_csv(&out.join("gauges.csv"), &gnames, &g.times, &gp)?;
     csv::write_history(&out.join("history.csv"), &r.history)?;
     // the folder held none of an earlier run's files (crate::output::folder)
-    let state_file = if error.is_some() {
-        "failed_state.csv"
-    } else {
-        "final.csv"
+    let state_file = match (r.interrupted, error) {
+        (Some(_), _) => "interrupted_state.csv",
+        (None, Some(_)) => "failed_state.csv",
+        (None, None) => "final.csv",
     };
     files::write_particles_csv(&out.join(state_file), &r.sim.particles, &r.names)?;
     let mut summary = summary(r, case, opts, wall, error);
@@ -107,10 +108,10 @@ fn summary<const D: usize>(
     let (mass0, energy0) = (r.mass0, r.energy0);
     Summary {
         case: case.name.clone(),
-        status: if error.is_some() {
-            Status::Failed
-        } else {
-            Status::Completed
+        status: match (r.interrupted, error) {
+            (Some(_), _) => Status::Interrupted,
+            (None, Some(_)) => Status::Failed,
+            (None, None) => Status::Completed,
         },
         error: error.map(|e| e.to_string()),
         dimension: D,

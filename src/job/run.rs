@@ -46,6 +46,8 @@ pub struct RunReport<const D: usize> {
     pub gauges: Vec<GaugeTrace>,
     pub summary: Summary,
     pub error: Option<Unphysical>,
+    /// The signal that stopped the run (then `error` says so too), if one did.
+    pub interrupted: Option<i32>,
 }
 
 /// Runs `built` to its end time, writing outputs into `opts.out`; reports nowhere.
@@ -95,6 +97,7 @@ pub fn run_with<const D: usize>(
         gauges: r.gauges.traces,
         summary,
         error,
+        interrupted: r.interrupted,
     })
 }
 
@@ -123,6 +126,8 @@ pub(crate) struct Running<const D: usize> {
     stray: bool,
     /// The output folder and its manifest.
     pub folder: OutputFolder,
+    /// The signal that stopped the run ([`crate::job::interrupt`]), if one did.
+    pub interrupted: Option<i32>,
 }
 
 impl<const D: usize> Running<D> {
@@ -169,6 +174,7 @@ impl<const D: usize> Running<D> {
             resolution,
             stray,
             folder,
+            interrupted: None,
         }
     }
 
@@ -260,6 +266,20 @@ fn time_loop<const D: usize>(
     let mut next_out = 0usize;
     while next_out < output_times.len() {
         let target = output_times[next_out];
+        if let Some(sig) = crate::job::interrupt::requested() {
+            // after a whole step: the records so far are written as an interrupted run
+            r.interrupted = Some(sig);
+            return Ok(Some(Unphysical {
+                step: r.sim.step,
+                t: r.sim.t,
+                id: 0,
+                position: vec![],
+                what: format!(
+                    "interrupted by {} before t = {target:e} s",
+                    crate::job::interrupt::name(sig)
+                ),
+            }));
+        }
         let sim = &mut r.sim;
         if sim.step >= case.time.max_steps {
             return Ok(Some(Unphysical {

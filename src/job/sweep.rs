@@ -147,6 +147,9 @@ pub fn run_many(
                     .num_threads(threads.max(1))
                     .build();
                 loop {
+                    if crate::job::interrupt::requested().is_some() {
+                        break; // a stop request: no further run starts
+                    }
                     let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
                     let Some((src, p)) = runs.get(k) else {
                         break;
@@ -183,9 +186,15 @@ pub fn run_many(
     results
         .into_iter()
         .map(|m| {
-            m.into_inner()
-                .unwrap()
-                .unwrap_or_else(|| Err(anyhow::anyhow!("not run")))
+            m.into_inner().unwrap().unwrap_or_else(|| {
+                Err(match crate::job::interrupt::requested() {
+                    Some(sig) => anyhow::anyhow!(
+                        "not run: interrupted by {}",
+                        crate::job::interrupt::name(sig)
+                    ),
+                    None => anyhow::anyhow!("not run"),
+                })
+            })
         })
         .collect()
 }

@@ -31,6 +31,9 @@ pub enum Status {
     Completed,
     /// Went unphysical or reached `time.max_steps` (the reason is in [`Summary::error`]).
     Failed,
+    /// Stopped by a signal (SIGINT, SIGTERM) after a whole step, every record so far
+    /// written ([`crate::job::interrupt`]).
+    Interrupted,
 }
 
 impl Status {
@@ -39,6 +42,7 @@ impl Status {
         match self {
             Status::Completed => "completed",
             Status::Failed => "failed",
+            Status::Interrupted => "interrupted",
         }
     }
 }
