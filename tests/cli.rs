@@ -432,3 +432,31 @@ fn a_signal_stops_a_run_and_keeps_its_records() {
         assert!(!out.join("final.csv").exists());
     }
 }
+
+/// A case too large for the memory this process may use is refused with the estimate,
+/// before anything is allocated or written (here under a 4 GB address-space limit).
+#[cfg(unix)]
+#[test]
+fn a_case_too_large_for_the_memory_is_refused_with_the_estimate() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("big");
+    let bin = env!("CARGO_BIN_EXE_blastsph");
+    for cmd in ["check sod", "run sod --quiet --out"] {
+        let script = format!(
+            "ulimit -v 4000000; exec {bin} {cmd} {} --set particles.n=20000000",
+            if cmd.starts_with("run") {
+                out.to_str().unwrap()
+            } else {
+                ""
+            }
+        );
+        let res = Command::new("sh").args(["-c", &script]).output().unwrap();
+        let err = String::from_utf8_lossy(&res.stderr);
+        assert_eq!(res.status.code(), Some(1), "{cmd}: {err}");
+        assert!(
+            err.contains("20000000 particles need about") && err.contains("GB"),
+            "{cmd}: {err}"
+        );
+        assert!(!out.exists());
+    }
+}

@@ -14,6 +14,7 @@ use crate::setup::case::CaseSource;
 use crate::setup::error::CaseError;
 use crate::setup::initial_state::deposit;
 use crate::setup::layout::{lattice_edges, stretched_edges};
+use crate::setup::memory;
 use crate::setup::schema::{face_axis, Case, Layout, Region, Time};
 use crate::vector::Vector;
 
@@ -59,6 +60,7 @@ impl CaseSource {
     ) -> Result<(Vec<Seed<D>>, Vec<Seed<D>>), CaseError> {
         let equal_mass = equal_mass(case, mats, D);
         let n0 = case.smoothing.target(D);
+        self.check_memory::<D>(case, mats, equal_mass)?;
         let mut real = Vec::new();
         let mut fixed = Vec::new();
         for (k, r) in case.regions.iter().enumerate() {
@@ -103,6 +105,55 @@ impl CaseSource {
         Ok((real, fixed))
     }
 
+    /// Refuses a case whose particles would need more memory than the process may use
+    /// ([`memory`]), before any is allocated: first the lattice sites of the regions'
+    /// bounding boxes (a bound), and only where that bound does not fit, the sites that
+    /// become particles, counted without allocating.
+    fn check_memory<const D: usize>(
+        &self,
+        case: &Case,
+        mats: &[Material],
+        equal_mass: Option<f64>,
+    ) -> Result<(), CaseError> {
+        let Some(avail) = memory::available() else {
+            return Ok(());
+        };
+        let mut layouts = Vec::new();
+        for (k, r) in case.regions.iter().enumerate() {
+            let rho = r.rho.or(mats[mat_index(mats, &r.material)].rho0).unwrap();
+            layouts.push(self.cell_edges::<D>(case, k, rho, equal_mass)?);
+        }
+        let sites =
+            |edges: &Vec<Vec<f64>>| -> u64 { edges.iter().map(|e| e.len() as u64 - 1).product() };
+        let bound: u64 = layouts.iter().map(sites).sum();
+        if memory::estimate(D, bound) <= avail {
+            return Ok(());
+        }
+        let mut count = 0u64;
+        for (k, edges) in layouts.iter().enumerate() {
+            for_each_site::<D>(edges, |x, _| {
+                let r = &case.regions[k];
+                if r.shape.contains(x) && !case.regions[..k].iter().any(|q| q.shape.contains(x)) {
+                    count += 1;
+                }
+            });
+        }
+        let need = memory::estimate(D, count);
+        if need > avail {
+            return Err(self.err(
+                "regions",
+                format!(
+                    "{count} particles need about {} (estimated, {} B per particle in {D}D), \
+                     more than the {} this process may use: coarsen the spacing",
+                    memory::describe(need),
+                    memory::bytes_per_particle(D),
+                    memory::describe(avail)
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// The particles of region `k`: one per cell of its layout whose centre is inside the
     /// region and inside no earlier region; mass = rho x cell volume, `h` from eq. (20)
     /// with `n0` neighbours unless given.
@@ -133,18 +184,10 @@ impl CaseSource {
             ));
         }
         let mut seeds = Vec::new();
-        for lin in 0..total {
-            let mut x = [0.0; D];
-            let mut cell = 1.0;
-            let mut rem = lin;
-            for a in 0..D {
-                let c = rem % n[a];
-                rem /= n[a];
-                x[a] = 0.5 * (edges[a][c] + edges[a][c + 1]);
-                cell *= edges[a][c + 1] - edges[a][c];
-            }
+        for_each_site::<D>(&edges, |x, cell| {
+            let x = *x;
             if !r.shape.contains(&x) || case.regions[..k].iter().any(|q| q.shape.contains(&x)) {
-                continue;
+                return;
             }
             let m = rho * cell;
             let h = r.h.unwrap_or_else(|| kernel::initial_h(D, n0, m, rho));
@@ -158,7 +201,7 @@ impl CaseSource {
                 mat: mi as u16,
                 t_burn: burn_time(mat, r, &x),
             });
-        }
+        });
         Ok(seeds)
     }
 
@@ -362,4 +405,22 @@ fn arr<const D: usize>(v: &[f64]) -> Vector<D> {
     let mut a = [0.0; D];
     a.copy_from_slice(&v[..D]);
     a
+}
+
+/// Calls `f(centre, cell volume)` for every cell of the per-axis `edges`, axis 0 fastest.
+fn for_each_site<const D: usize>(edges: &[Vec<f64>], mut f: impl FnMut(&[f64; D], f64)) {
+    let n: Vec<usize> = edges.iter().map(|e| e.len() - 1).collect();
+    let total: usize = n.iter().product();
+    for lin in 0..total {
+        let mut x = [0.0; D];
+        let mut cell = 1.0;
+        let mut rem = lin;
+        for a in 0..D {
+            let c = rem % n[a];
+            rem /= n[a];
+            x[a] = 0.5 * (edges[a][c] + edges[a][c + 1]);
+            cell *= edges[a][c + 1] - edges[a][c];
+        }
+        f(&x, cell);
+    }
 }

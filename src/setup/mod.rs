@@ -36,6 +36,7 @@ pub mod error;
 pub mod initial_state;
 pub mod layout;
 pub mod materials;
+pub mod memory;
 pub mod overrides;
 pub mod schema;
 pub mod validate;
