@@ -460,3 +460,67 @@ fn a_case_too_large_for_the_memory_is_refused_with_the_estimate() {
         assert!(!out.exists());
     }
 }
+
+/// One computation whatever the way in: `run` (1 and 2 threads), `sweep` (two runs at a
+/// time) and the library API, called from here (so that the generic code is compiled at
+/// another call site), give byte-identical `final.csv` for the contact shield at 50 x 50
+/// past 50 us. Before, initial smoothing lengths computed as `powf(0.5)` at one call site
+/// and `sqrt` at another differed by one ulp in two particles, and the runs parted.
+#[test]
+fn run_sweep_and_library_compute_the_same_state() {
+    use blastsph::job::observer::NoObserver;
+    use blastsph::setup::case::CaseSource;
+    let dir = tempfile::tempdir().unwrap();
+    let set = [
+        "chamber.cells=50",
+        "time.end=5.5e-5",
+        "time.output_times=[5.5e-5]",
+    ];
+    let run = |threads: &str, out: &std::path::Path| {
+        let mut c = blastsph();
+        c.args([
+            "--threads",
+            threads,
+            "run",
+            "chamber-contact",
+            "--quiet",
+            "--no-plots",
+        ]);
+        for s in set {
+            c.args(["--set", s]);
+        }
+        let r = c.arg("--out").arg(out).output().unwrap();
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        std::fs::read(out.join("final.csv")).unwrap()
+    };
+    let one = run("1", &dir.path().join("run1"));
+    assert_eq!(one, run("2", &dir.path().join("run2")), "1 and 2 threads");
+    let mut c = blastsph();
+    c.args(["sweep", "chamber-contact", "--jobs", "2"]);
+    c.args(["--param", "chamber.water=0.8,1.0"]);
+    for s in set {
+        c.args(["--set", s]);
+    }
+    let sweep_dir = dir.path().join("sweep");
+    let r = c.arg("--out").arg(&sweep_dir).output().unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let swept = std::fs::read(sweep_dir.join("chamber.water=1.0/final.csv")).unwrap();
+    assert_eq!(one, swept, "run and sweep");
+    let src = CaseSource::resolve("chamber-contact").unwrap();
+    let sets: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    let lib = dir.path().join("lib");
+    let case = src.parse(&sets).unwrap();
+    let opts = blastsph::job::run::RunOptions {
+        out: lib.clone(),
+        quiet: true,
+        snapshots: true,
+        plots: false,
+        overwrite: false,
+    };
+    blastsph::job::run::run_with(src.build::<2>(&case).unwrap(), &opts, &NoObserver).unwrap();
+    assert_eq!(
+        one,
+        std::fs::read(lib.join("final.csv")).unwrap(),
+        "run and library"
+    );
+}

@@ -34,7 +34,14 @@ impl<const D: usize> Simulation<D> {
             };
             let r0 = self.r0[k];
             let r = p.x[k][0].abs();
-            self.geo.push(if r0 > 0.0 { (r / r0).powf(n) } else { 1.0 });
+            // an integer power by multiplication (see kernel::root_d on powf)
+            let q = r / r0;
+            let g = match n as i32 {
+                1 => q,
+                2 => q * q,
+                _ => q.powf(n),
+            };
+            self.geo.push(if r0 > 0.0 { g } else { 1.0 });
         }
         true
     }

@@ -112,7 +112,7 @@ pub fn split<const D: usize>(
     let n_daughters = 1usize << D;
     let mut added: Vec<Seed<D>> = Vec::with_capacity(which.len() * (n_daughters - 1));
     for &i in which {
-        let side = (p.m[i] / p.rho[i]).powf(1.0 / D as f64);
+        let side = crate::physics::kernel::root_d(p.m[i] / p.rho[i], D);
         let q = 0.25 * side;
         // the pattern's centre at least half a side inside every plane (daughters at least
         // a quarter side, half their spacing, as on a lattice beside a mirror plane)

@@ -180,7 +180,6 @@ pub fn correct<const D: usize>(
 ) -> usize {
     let n0 = prm.target(D) as f64;
     let tol = (prm.tolerance * n0).max(0.5);
-    let inv_d = 1.0 / D as f64;
     let hs: Vec<(f64, bool)> = (0..p.n_real)
         .into_par_iter()
         .with_min_len(256)
@@ -197,7 +196,7 @@ pub fn correct<const D: usize>(
                     break;
                 }
                 let theta = if n > 0.0 {
-                    (n0 / n).powf(inv_d)
+                    crate::physics::kernel::root_d(n0 / n, D)
                 } else {
                     prm.grow
                 };

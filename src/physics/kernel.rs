@@ -114,6 +114,20 @@ pub fn c_d(d: usize) -> f64 {
     }
 }
 
+/// `x^(1/d)` for dimension `d` as `x`, `sqrt(x)` or `cbrt(x)`. Not `powf(1/d)`: where
+/// `d` is a constant the compiler may turn `pow(x, 0.5)` into `sqrt(x)`, and the two
+/// differ in the last bit for a few `x` (libm's `pow` is not correctly rounded), so that
+/// one case built through two call sites (`run` and `sweep`) started from initial
+/// smoothing lengths one ulp apart and ended in different states (issue 15).
+#[inline]
+pub fn root_d(x: f64, d: usize) -> f64 {
+    match d {
+        1 => x,
+        2 => x.sqrt(),
+        _ => x.cbrt(),
+    }
+}
+
 /// Default target neighbour count `N0` (self included) of section 4.4: 5, 21, 57.
 pub fn default_neighbours(d: usize) -> usize {
     match d {
@@ -127,7 +141,7 @@ pub fn default_neighbours(d: usize) -> usize {
 /// neighbour masses `m` (kg, or kg/m^(3-d)) and density `rho0`.
 pub fn initial_h(d: usize, n0: usize, m: f64, rho0: f64) -> f64 {
     let vol = n0 as f64 * m / rho0;
-    c_d(d) * vol.powf(1.0 / d as f64)
+    c_d(d) * root_d(vol, d)
 }
 
 #[cfg(test)]

@@ -220,7 +220,7 @@ impl CaseSource {
             Layout::Lattice => {
                 let spacing = r
                     .spacing
-                    .or_else(|| equal_mass.map(|m| (m / rho).powf(1.0 / D as f64)))
+                    .or_else(|| equal_mass.map(|m| kernel::root_d(m / rho, D)))
                     .or(case.particles.spacing)
                     .unwrap();
                 lattice_edges(&lo[..D], &hi[..D], spacing).ok_or_else(|| {
