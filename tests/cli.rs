@@ -285,24 +285,19 @@ fn sweeps_refuse_repeats_caps_and_a_failed_reference() {
         c.args(["sweep", "sod"]).args(args).arg("--out").arg(out);
         c.output().unwrap()
     };
-    let out_dir = dir.path().join("repeat");
-    let out = sweep(
-        &["--param", "particles.n=100,200,100.0", "--jobs", "2"],
-        &out_dir,
-    );
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("repeats"), "{err}");
-    assert!(!out_dir.exists());
-    let out_dir = dir.path().join("cap");
-    let out = sweep(
-        &["--param", "particles.n=100:400:100", "--max-runs", "3"],
-        &out_dir,
-    );
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("--max-runs 3"), "{err}");
-    assert!(!out_dir.exists());
+    // refused before any run, with `what` in the message and no folder
+    let refused = |name: &str, args: &[&str], what: &str| {
+        let out_dir = dir.path().join(name);
+        let out = sweep(args, &out_dir);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains(what), "{err}");
+        assert!(!out_dir.exists());
+    };
+    let repeat = ["--param", "particles.n=100,200,100.0", "--jobs", "2"];
+    refused("repeat", &repeat, "repeats");
+    let cap = ["--param", "particles.n=100:400:100", "--max-runs", "3"];
+    refused("cap", &cap, "--max-runs 3");
     let out_dir = dir.path().join("failed-ref");
     let out = sweep(
         &[
