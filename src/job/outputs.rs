@@ -40,10 +40,10 @@ pub(crate) fn write<const D: usize>(
     files::write_gauges_csv(&out.join("gauges.csv"), &gnames, &g.times, &gp)?;
     csv::write_history(&out.join("history.csv"), &r.history)?;
     // the folder held none of an earlier run's files (crate::output::folder)
-    let state_file = match (r.interrupted, error) {
-        (Some(_), _) => "interrupted_state.csv",
-        (None, Some(_)) => "failed_state.csv",
-        (None, None) => "final.csv",
+    let state_file = match status(r, error) {
+        Status::Completed => "final.csv",
+        Status::Failed => "failed_state.csv",
+        Status::Interrupted => "interrupted_state.csv",
     };
     files::write_particles_csv(&out.join(state_file), &r.sim.particles, &r.names)?;
     let mut summary = summary(r, case, opts, wall, error);
@@ -95,6 +95,16 @@ pub(crate) fn write<const D: usize>(
     Ok(serde_json::from_value(json)?)
 }
 
+/// How the run ended: stopped by a signal, went unphysical (or reached `max_steps`), or
+/// completed.
+fn status<const D: usize>(r: &Running<D>, error: Option<&Unphysical>) -> Status {
+    match (r.interrupted, error) {
+        (Some(_), _) => Status::Interrupted,
+        (None, Some(_)) => Status::Failed,
+        (None, None) => Status::Completed,
+    }
+}
+
 /// The summary's run-wide part (without the settling test and the verification).
 fn summary<const D: usize>(
     r: &Running<D>,
@@ -108,11 +118,7 @@ fn summary<const D: usize>(
     let (mass0, energy0) = (r.mass0, r.energy0);
     Summary {
         case: case.name.clone(),
-        status: match (r.interrupted, error) {
-            (Some(_), _) => Status::Interrupted,
-            (None, Some(_)) => Status::Failed,
-            (None, None) => Status::Completed,
-        },
+        status: status(r, error),
         error: error.map(|e| e.to_string()),
         dimension: D,
         particles: sim.particles.n_real,
