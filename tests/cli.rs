@@ -511,6 +511,7 @@ fn run_sweep_and_library_compute_the_same_state() {
         snapshots: true,
         plots: false,
         overwrite: false,
+        checkpoint_every: None,
     };
     blastsph::job::run::run_with(src.build::<2>(&case).unwrap(), &opts, &NoObserver).unwrap();
     assert_eq!(
@@ -518,4 +519,53 @@ fn run_sweep_and_library_compute_the_same_state() {
         std::fs::read(lib.join("final.csv")).unwrap(),
         "run and library"
     );
+}
+
+/// Periodic checkpoints through the command line: a run that writes them often leaves its
+/// last one, and `blastsph resume` from it repeats the run's end exactly; a folder without
+/// a checkpoint is a clear error.
+#[test]
+fn resume_continues_from_the_last_periodic_checkpoint() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let r = blastsph()
+        .args([
+            "run",
+            "sod",
+            "--quiet",
+            "--no-plots",
+            "--checkpoint-every",
+            "0.05",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(out.join("checkpoint.bin").exists());
+    let before: Vec<Vec<u8>> = ["final.csv", "gauges.csv", "history.csv"]
+        .iter()
+        .map(|f| std::fs::read(out.join(f)).unwrap())
+        .collect();
+    let r = blastsph()
+        .args(["--threads", "2", "resume", "--quiet"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    for (k, f) in ["final.csv", "gauges.csv", "history.csv"]
+        .iter()
+        .enumerate()
+    {
+        assert!(
+            std::fs::read(out.join(f)).unwrap() == before[k],
+            "{f} differs"
+        );
+    }
+    let empty = dir.path().join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let r = blastsph().arg("resume").arg(&empty).output().unwrap();
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "{err}");
+    assert!(err.contains("checkpoint.bin"), "{err}");
 }

@@ -49,10 +49,23 @@ enum Cmd {
         /// Do not draw the PNG figures.
         #[arg(long)]
         no_plots: bool,
+        /// Write a checkpoint (checkpoint.bin, for `blastsph resume`) every this many
+        /// seconds of wall time (0: never; a signal always writes one).
+        #[arg(long, default_value_t = 600.0, value_name = "SECONDS")]
+        checkpoint_every: f64,
         /// Replace an earlier run's files in the output folder (only those its manifest
         /// `blastsph-manifest.txt` names); without it a used folder is refused.
         #[arg(long)]
         overwrite: bool,
+    },
+    /// Continue an interrupted run from the checkpoint in its output folder, into the
+    /// same folder.
+    Resume {
+        /// The interrupted run's output folder (holding checkpoint.bin).
+        dir: PathBuf,
+        /// No progress output.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Draw the PNG figures of a finished run from its output folder.
     Plot { dir: PathBuf },
@@ -177,8 +190,21 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             quiet,
             no_snapshots,
             no_plots,
+            checkpoint_every,
             overwrite,
-        } => run::run(&case, &set, out, quiet, !no_snapshots, !no_plots, overwrite),
+        } => run::run(
+            &case,
+            &set,
+            out,
+            run::Flags {
+                quiet,
+                snapshots: !no_snapshots,
+                plots: !no_plots,
+                overwrite,
+                checkpoint_every,
+            },
+        ),
+        Cmd::Resume { dir, quiet } => run::resume(&dir, quiet),
         Cmd::Bench {
             n,
             steps,

@@ -7,24 +7,27 @@ use blastsph::measure::summary::Summary;
 use blastsph::setup::case::CaseSource;
 use std::path::{Path, PathBuf};
 
+/// The switches of `blastsph run`.
+pub struct Flags {
+    pub quiet: bool,
+    pub snapshots: bool,
+    pub plots: bool,
+    pub overwrite: bool,
+    /// Seconds of wall time between checkpoints (0 or less: none).
+    pub checkpoint_every: f64,
+}
+
 /// Runs `case` with overrides `set` and prints its summary.
-pub fn run(
-    case: &str,
-    set: &[String],
-    out: Option<PathBuf>,
-    quiet: bool,
-    snapshots: bool,
-    plots: bool,
-    overwrite: bool,
-) -> anyhow::Result<()> {
+pub fn run(case: &str, set: &[String], out: Option<PathBuf>, f: Flags) -> anyhow::Result<()> {
     let src = CaseSource::resolve(case)?;
     let c = src.parse(set)?;
     let opts = RunOptions {
         out: out.unwrap_or_else(|| run::default_out(&c.name)),
-        quiet,
-        snapshots,
-        plots,
-        overwrite,
+        quiet: f.quiet,
+        snapshots: f.snapshots,
+        plots: f.plots,
+        overwrite: f.overwrite,
+        checkpoint_every: (f.checkpoint_every > 0.0).then_some(f.checkpoint_every),
     };
     let term = Terminal::new();
     let summary = match c.dimension {
@@ -36,6 +39,19 @@ pub fn run(
     Ok(())
 }
 
+/// Resumes the interrupted run in `dir` and prints its summary.
+pub fn resume(dir: &Path, quiet: bool) -> anyhow::Result<()> {
+    use blastsph::job::checkpoint::{self, Resumed};
+    let term = Terminal::new();
+    let summary = match checkpoint::resume(dir, quiet, &term)? {
+        Resumed::D1(r) => finish(r)?,
+        Resumed::D2(r) => finish(r)?,
+        Resumed::D3(r) => finish(r)?,
+    };
+    print_summary(&summary, dir);
+    Ok(())
+}
+
 /// The summary of a completed run; a failed run's summary is printed and its error
 /// returned.
 fn finish<const D: usize>(r: RunReport<D>) -> anyhow::Result<Summary> {
@@ -44,7 +60,8 @@ fn finish<const D: usize>(r: RunReport<D>) -> anyhow::Result<Summary> {
         let e = r.error.expect("an interrupted run has its reason");
         return Err(e).context(
             "the run was interrupted; what it had is in the output folder \
-             (interrupted_state.csv, gauges.csv, history.csv, summary.json)",
+             (interrupted_state.csv, gauges.csv, history.csv, summary.json); continue it \
+             with `blastsph resume DIR`",
         );
     }
     if let Some(e) = r.error {

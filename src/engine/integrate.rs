@@ -928,5 +928,6 @@ fn real_neighbours<'a, const D: usize>(
     })
 }
 
+pub mod state;
 #[cfg(test)]
 mod tests;

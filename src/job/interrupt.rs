@@ -25,6 +25,12 @@ pub fn requested() -> Option<i32> {
     }
 }
 
+/// Forgets a handled stop request (a program that goes on after an interrupted run, as a
+/// test that resumes it does).
+pub fn clear() {
+    SIGNAL.store(0, Ordering::SeqCst);
+}
+
 /// The signal's name for messages (`SIGINT`, `SIGTERM`, else its number).
 pub fn name(sig: i32) -> String {
     match sig {

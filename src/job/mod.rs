@@ -1,12 +1,13 @@
 //! Jobs: the programs built on the library: one run of a case ([`run`], its end-of-run
 //! files and summary in [`outputs`]), parameter sweeps ([`sweep`]), the paper's
-//! reproduction ([`paper`]), throughput benchmarks ([`bench`]) and stop requests by
-//! signal ([`interrupt`]).
+//! reproduction ([`paper`]), throughput benchmarks ([`bench`]), stop requests by signal
+//! ([`interrupt`]) and checkpoints with resumed runs ([`checkpoint`]).
 //!
 //! May use every other part of the library. Talks to the terminal only through the
 //! command line's callbacks ([`observer`]).
 
 pub mod bench;
+pub mod checkpoint;
 pub mod interrupt;
 pub mod observer;
 pub mod outputs;

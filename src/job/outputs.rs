@@ -13,7 +13,8 @@ use crate::setup::schema::Case;
 
 /// The files of [`write`] whose names do not depend on the run (besides `NAME.pvd`):
 /// claimed in the output folder's manifest before the first step.
-pub(crate) const FILES: [&str; 9] = [
+pub(crate) const FILES: [&str; 10] = [
+    crate::job::checkpoint::FILE,
     "gauges.csv",
     "history.csv",
     "final.csv",

@@ -6,6 +6,7 @@
 //! the outputs ([`crate::job::outputs`]: the CSV files and the summary).
 
 use crate::engine::integrate::{Simulation, Unphysical};
+use crate::job::checkpoint;
 use crate::job::observer::{NoObserver, ProgressEvent, RunObserver};
 use crate::job::outputs;
 use crate::measure::equilibrium::Watch;
@@ -37,6 +38,10 @@ pub struct RunOptions {
     /// Replace the files of an earlier run in `out` (only those its manifest names,
     /// [`crate::output::folder`]); without it a used folder is refused.
     pub overwrite: bool,
+    /// Write a checkpoint ([`crate::job::checkpoint`]) after the first step that ends
+    /// this many seconds of wall time after the last one (`None`: only when a signal
+    /// stops the run).
+    pub checkpoint_every: Option<f64>,
 }
 
 /// What a finished (or failed) run leaves for the caller.
@@ -61,6 +66,32 @@ pub fn run_with<const D: usize>(
     opts: &RunOptions,
     obs: &dyn RunObserver,
 ) -> anyhow::Result<RunReport<D>> {
+    run_inner(
+        built,
+        opts,
+        obs,
+        None::<fn(&mut Running<D>) -> Result<usize, String>>,
+    )
+}
+
+/// A resumed run ([`crate::job::checkpoint`]): `built` from the checkpoint's case, its
+/// state put back by `restore` (which returns the index of the next output time), then
+/// on to the end in the same folder.
+pub(crate) fn run_from<const D: usize>(
+    built: Built<D>,
+    opts: &RunOptions,
+    obs: &dyn RunObserver,
+    restore: impl FnOnce(&mut Running<D>) -> Result<usize, String>,
+) -> anyhow::Result<RunReport<D>> {
+    run_inner(built, opts, obs, Some(restore))
+}
+
+fn run_inner<const D: usize, F: FnOnce(&mut Running<D>) -> Result<usize, String>>(
+    built: Built<D>,
+    opts: &RunOptions,
+    obs: &dyn RunObserver,
+    restore: Option<F>,
+) -> anyhow::Result<RunReport<D>> {
     let Built {
         sim,
         case,
@@ -68,16 +99,28 @@ pub fn run_with<const D: usize>(
         output_times,
         ..
     } = built;
-    // the folder is claimed (and found writable) before the first step
+    // the folder is claimed (and found writable) before the first step; a resumed run
+    // goes on in its own
     let mut fixed: Vec<String> = outputs::FILES.iter().map(|s| s.to_string()).collect();
     fixed.push(format!("{}.pvd", case.name));
-    let folder = OutputFolder::claim(&opts.out, opts.overwrite, fixed)?;
+    let folder = match restore {
+        None => OutputFolder::claim(&opts.out, opts.overwrite, fixed)?,
+        Some(_) => {
+            // the interrupted run's state is superseded by the resumed run's outputs
+            let _ = std::fs::remove_file(opts.out.join("interrupted_state.csv"));
+            OutputFolder::reopen(&opts.out)?
+        }
+    };
     if !opts.quiet {
         obs.started(&case.name, case.time.end);
     }
     let started = Instant::now();
     let mut r = Running::new(sim, &case, gauges, folder);
-    let error = time_loop(&mut r, &case, &output_times, opts, obs)?;
+    let start = match restore {
+        Some(f) => f(&mut r).map_err(anyhow::Error::msg)?,
+        None => 0,
+    };
+    let error = time_loop(&mut r, &case, &output_times, opts, obs, start)?;
     if !opts.quiet {
         obs.finished();
     }
@@ -262,13 +305,21 @@ fn time_loop<const D: usize>(
     output_times: &[f64],
     opts: &RunOptions,
     obs: &dyn RunObserver,
+    start: usize,
 ) -> std::io::Result<Option<Unphysical>> {
-    let mut next_out = 0usize;
+    let mut next_out = start;
+    let mut last_checkpoint = Instant::now();
+    // individual time steps keep state between steps that a checkpoint does not hold
+    let can_checkpoint = r.sim.stepping.levels == 0;
     while next_out < output_times.len() {
         let target = output_times[next_out];
         if let Some(sig) = crate::job::interrupt::requested() {
-            // after a whole step: the records so far are written as an interrupted run
+            // after a whole step: the records so far are written as an interrupted run,
+            // with a checkpoint to resume from
             r.interrupted = Some(sig);
+            if can_checkpoint {
+                checkpoint::write(r, case, opts, next_out)?;
+            }
             return Ok(Some(Unphysical {
                 step: r.sim.step,
                 t: r.sim.t,
@@ -310,6 +361,12 @@ fn time_loop<const D: usize>(
         }
         if settled_now {
             break;
+        }
+        if let Some(every) = opts.checkpoint_every {
+            if can_checkpoint && last_checkpoint.elapsed().as_secs_f64() >= every {
+                checkpoint::write(r, case, opts, next_out)?;
+                last_checkpoint = Instant::now();
+            }
         }
     }
     Ok(None)

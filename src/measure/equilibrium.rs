@@ -136,7 +136,7 @@ pub fn mean_and_spread(values: &[f64]) -> (f64, f64) {
 }
 
 /// Result of the settling test.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Equilibrium {
     /// Equilibrium gas pressure, Pa (mean of `p_bar` over the window).
     pub p: f64,
@@ -149,7 +149,7 @@ pub struct Equilibrium {
 }
 
 /// Collects the gauges' readings step by step and applies the settling test.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Monitor {
     pub params: Settling,
     /// `(t, p_bar, instantaneous spread)` per sample.

@@ -128,6 +128,19 @@ impl OutputFolder {
         Ok(present)
     }
 
+    /// Opens the folder of a run that goes on in it (a resumed run): its manifest is
+    /// kept and extended, nothing is checked or removed.
+    pub fn reopen(dir: &Path) -> Result<Self, FolderError> {
+        let files = read_manifest(dir).map_err(|source| FolderError::Io {
+            dir: dir.display().to_string(),
+            source,
+        })?;
+        Ok(OutputFolder {
+            dir: dir.to_path_buf(),
+            files,
+        })
+    }
+
     /// The folder.
     pub fn dir(&self) -> &Path {
         &self.dir

@@ -16,6 +16,7 @@ pub fn run_source<const D: usize>(src: &CaseSource, set: &[&str]) -> RunReport<D
         snapshots: false,
         plots: false,
         overwrite: false,
+        checkpoint_every: None,
     };
     let r = run(src.build::<D>(&c).unwrap(), &opts).unwrap();
     assert!(r.error.is_none(), "{}: {:?}", src.file, r.error);

@@ -81,7 +81,7 @@ pub const SUBSTEP_COURANT: f64 = 0.05;
 /// exceeded 1: a lone water particle striking a chamber wall at 830 m/s came back at
 /// 1030 m/s, and the shield 1.4 at 50 x 50 gained 3.6 % of its energy by 1 ms;
 /// docs/boundaries.md.)
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct WallRepulsion {
     /// Smallest stable step of the particles under the wall repulsion, s, and which.
     dt: (f64, usize),

@@ -1,0 +1,186 @@
+//! The dynamic state of a [`Simulation`] between two steps, for checkpoints: what the next
+//! step reads that the case does not give (the particles, the rates of the last
+//! evaluation, which the opening kick uses, the wall force's last state, time, step and
+//! counters). Everything else is either static (rebuilt from the case) or rebuilt by the
+//! next evaluation (grid, neighbour lists, ghosts' data, scratch), so that a simulation
+//! restored into a freshly built one steps on exactly as the original.
+
+use super::{Counters, Simulation};
+use crate::engine::boundary::WallRepulsion;
+use crate::physics::scheme::Rates;
+use serde::{Deserialize, Serialize};
+
+/// [`Simulation`]'s state (vectors flattened: `[f64; D]` per particle, `D` at a time).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SimState {
+    pub dimension: usize,
+    pub x: Vec<f64>,
+    pub v: Vec<f64>,
+    pub m: Vec<f64>,
+    pub rho: Vec<f64>,
+    pub e: Vec<f64>,
+    pub h: Vec<f64>,
+    pub p: Vec<f64>,
+    pub c: Vec<f64>,
+    pub mat: Vec<u16>,
+    pub id: Vec<u32>,
+    pub t_burn: Vec<f64>,
+    pub src: Vec<u32>,
+    pub n_real: usize,
+    pub n_fixed_end: usize,
+    /// Rates of the real particles: `drho, de, divv, mu_max, v_rel_max, dln_rho_planar`,
+    /// then `dv` (`D`), per particle.
+    pub rates: Vec<f64>,
+    pub rate_pairs: Vec<u32>,
+    pub r0: Vec<f64>,
+    pub geo: Vec<f64>,
+    pub t: f64,
+    pub step: u64,
+    pub dt: f64,
+    pub counters: Counters,
+    pub h_max: f64,
+    pub wall: WallRepulsion,
+    pub wall_work: f64,
+    pub dt_first: f64,
+    pub n_initial: usize,
+    pub evaluated: bool,
+}
+
+fn flat<const D: usize>(v: &[[f64; D]]) -> Vec<f64> {
+    v.iter().flat_map(|a| a.iter().copied()).collect()
+}
+
+fn unflat<const D: usize>(v: &[f64]) -> Vec<[f64; D]> {
+    v.chunks_exact(D)
+        .map(|c| std::array::from_fn(|k| c[k]))
+        .collect()
+}
+
+/// Scalars of a [`Rates`] in the order of [`SimState::rates`].
+const RATE_SCALARS: usize = 6;
+
+impl<const D: usize> Simulation<D> {
+    /// The state to save (see the module doc). Individual time steps keep more state (the
+    /// bins): a checkpoint is refused there by the caller.
+    pub fn state(&self) -> SimState {
+        let p = &self.particles;
+        let mut rates = Vec::with_capacity(self.rates.len() * (RATE_SCALARS + D));
+        for r in &self.rates {
+            rates.extend([
+                r.drho,
+                r.de,
+                r.divv,
+                r.mu_max,
+                r.v_rel_max,
+                r.dln_rho_planar,
+            ]);
+            rates.extend_from_slice(&r.dv);
+        }
+        SimState {
+            dimension: D,
+            x: flat(&p.x),
+            v: flat(&p.v),
+            m: p.m.clone(),
+            rho: p.rho.clone(),
+            e: p.e.clone(),
+            h: p.h.clone(),
+            p: p.p.clone(),
+            c: p.c.clone(),
+            mat: p.mat.clone(),
+            id: p.id.clone(),
+            t_burn: p.t_burn.clone(),
+            src: p.src.clone(),
+            n_real: p.n_real,
+            n_fixed_end: p.n_fixed_end,
+            rates,
+            rate_pairs: self.rates.iter().map(|r| r.pairs).collect(),
+            r0: self.r0.clone(),
+            geo: self.geo.clone(),
+            t: self.t,
+            step: self.step,
+            dt: self.dt,
+            counters: self.counters,
+            h_max: self.h_max,
+            wall: self.wall.clone(),
+            wall_work: self.wall_work,
+            dt_first: self.dt_first,
+            n_initial: self.n_initial,
+            evaluated: self.evaluated,
+        }
+    }
+
+    /// Puts a saved state into this simulation, built from the same case; `Err` when the
+    /// state does not fit it (another dimension, inconsistent lengths).
+    pub fn restore(&mut self, s: SimState) -> Result<(), String> {
+        let n = s.m.len();
+        let lens = [
+            s.x.len() / D.max(1),
+            s.v.len() / D.max(1),
+            s.rho.len(),
+            s.e.len(),
+            s.h.len(),
+            s.p.len(),
+            s.c.len(),
+            s.mat.len(),
+            s.id.len(),
+            s.t_burn.len(),
+            s.src.len(),
+        ];
+        let rates_ok = s.rates.len() == s.rate_pairs.len() * (RATE_SCALARS + D);
+        if s.dimension != D
+            || lens.iter().any(|&l| l != n)
+            || s.x.len() != n * D
+            || s.n_real > s.n_fixed_end
+            || s.n_fixed_end > n
+            || !rates_ok
+        {
+            return Err(format!(
+                "the saved state does not fit a {D}D simulation ({n} particles, dimension {})",
+                s.dimension
+            ));
+        }
+        let p = &mut self.particles;
+        p.x = unflat(&s.x);
+        p.v = unflat(&s.v);
+        p.m = s.m;
+        p.rho = s.rho;
+        p.e = s.e;
+        p.h = s.h;
+        p.p = s.p;
+        p.c = s.c;
+        p.mat = s.mat;
+        p.id = s.id;
+        p.t_burn = s.t_burn;
+        p.src = s.src;
+        p.n_real = s.n_real;
+        p.n_fixed_end = s.n_fixed_end;
+        self.rates = s
+            .rates
+            .chunks_exact(RATE_SCALARS + D)
+            .zip(&s.rate_pairs)
+            .map(|(c, &pairs)| Rates::<D> {
+                drho: c[0],
+                de: c[1],
+                divv: c[2],
+                mu_max: c[3],
+                v_rel_max: c[4],
+                dln_rho_planar: c[5],
+                dv: std::array::from_fn(|k| c[RATE_SCALARS + k]),
+                pairs,
+            })
+            .collect();
+        self.r0 = s.r0;
+        self.geo = s.geo;
+        self.t = s.t;
+        self.step = s.step;
+        self.dt = s.dt;
+        self.counters = s.counters;
+        self.h_max = s.h_max;
+        self.wall = s.wall;
+        self.wall_work = s.wall_work;
+        self.dt_first = s.dt_first;
+        self.n_initial = s.n_initial;
+        self.evaluated = s.evaluated;
+        Ok(())
+    }
+}
