@@ -56,13 +56,18 @@ pub fn resume(dir: &Path, quiet: bool) -> anyhow::Result<()> {
 /// returned.
 fn finish<const D: usize>(r: RunReport<D>) -> anyhow::Result<Summary> {
     if r.interrupted.is_some() {
-        print_summary(&r.summary, Path::new(&r.summary.output_folder));
+        let dir = Path::new(&r.summary.output_folder);
+        print_summary(&r.summary, dir);
         let e = r.error.expect("an interrupted run has its reason");
-        return Err(e).context(
+        let next = if dir.join(blastsph::job::checkpoint::FILE).exists() {
+            format!("; continue it with `blastsph resume {}`", dir.display())
+        } else {
+            String::new()
+        };
+        return Err(e).context(format!(
             "the run was interrupted; what it had is in the output folder \
-             (interrupted_state.csv, gauges.csv, history.csv, summary.json); continue it \
-             with `blastsph resume DIR`",
-        );
+             (interrupted_state.csv, gauges.csv, history.csv, summary.json){next}"
+        ));
     }
     if let Some(e) = r.error {
         print_summary(&r.summary, Path::new(&r.summary.output_folder));
