@@ -6,14 +6,18 @@
 //! particles, rebuilt every step by [`crate::engine::boundary`].
 
 use crate::vector::Vector;
+use serde::{Deserialize, Serialize};
 
 /// Particle state in SI units. Fields are public on purpose: physics modules are small
-/// functions over these arrays.
-#[derive(Debug, Clone, Default)]
+/// functions over these arrays. Serialisable for checkpoints (the vectors flattened,
+/// [`flat_vectors`]).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct Particles<const D: usize> {
     /// Position, m.
+    #[serde(with = "flat_vectors")]
     pub x: Vec<Vector<D>>,
     /// Velocity, m/s.
+    #[serde(with = "flat_vectors")]
     pub v: Vec<Vector<D>>,
     /// Mass, kg (per m^(3-D) in 1D and 2D).
     pub m: Vec<f64>,
@@ -40,6 +44,37 @@ pub struct Particles<const D: usize> {
     pub n_real: usize,
     /// End of the fixed block (`n_real + number of fixed particles`).
     pub n_fixed_end: usize,
+}
+
+/// `Vec<[f64; D]>` as one flat `Vec<f64>` (serde derives no array impl for a generic `D`).
+pub mod flat_vectors {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer, const D: usize>(
+        v: &[[f64; D]],
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        v.iter()
+            .flat_map(|a| a.iter().copied())
+            .collect::<Vec<f64>>()
+            .serialize(s)
+    }
+
+    pub fn deserialize<'de, De: Deserializer<'de>, const D: usize>(
+        d: De,
+    ) -> Result<Vec<[f64; D]>, De::Error> {
+        let flat = Vec::<f64>::deserialize(d)?;
+        if D == 0 || flat.len() % D != 0 {
+            return Err(serde::de::Error::custom(format!(
+                "{} numbers do not make vectors of {D}",
+                flat.len()
+            )));
+        }
+        Ok(flat
+            .chunks_exact(D)
+            .map(|c| std::array::from_fn(|k| c[k]))
+            .collect())
+    }
 }
 
 /// One particle's initial state, used when building a case.

@@ -28,8 +28,10 @@ const VERSION: u32 = 1;
 
 /// Everything a resumed run needs.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Checkpoint {
+pub struct Checkpoint<const D: usize> {
     pub version: u32,
+    /// `D` (read first, through [`Header`]).
+    pub dimension: usize,
     /// The validated case, as TOML (its tagged tables do not pass through `bincode`).
     pub case: String,
     /// Write `.vtu`/`.pvd` snapshots and figures, as the interrupted run did.
@@ -38,8 +40,15 @@ pub struct Checkpoint {
     pub checkpoint_every: Option<f64>,
     /// Index of the next output time.
     pub next_out: usize,
-    pub sim: SimState,
+    pub sim: SimState<D>,
     pub run: RunState,
+}
+
+/// The first fields of every [`Checkpoint`], whatever its dimension.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+struct Header {
+    version: u32,
+    dimension: usize,
 }
 
 /// The records of a [`Running`].
@@ -69,6 +78,7 @@ pub(crate) fn write<const D: usize>(
 ) -> std::io::Result<()> {
     let cp = Checkpoint {
         version: VERSION,
+        dimension: D,
         case: toml::to_string(case).map_err(std::io::Error::other)?,
         snapshots: opts.snapshots,
         plots: opts.plots,
@@ -154,31 +164,25 @@ pub fn resume(dir: &Path, quiet: bool, obs: &dyn RunObserver) -> anyhow::Result<
     let path = dir.join(FILE);
     let bytes =
         std::fs::read(&path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", path.display()))?;
-    let cp: Checkpoint = bincode::deserialize(&bytes)
-        .map_err(|e| anyhow::anyhow!("{}: not a blastsph checkpoint ({e})", path.display()))?;
-    if cp.version != VERSION {
+    let bad =
+        |e: bincode::Error| anyhow::anyhow!("{}: not a blastsph checkpoint ({e})", path.display());
+    let head: Header = bincode::deserialize(&bytes).map_err(bad)?;
+    if head.version != VERSION {
         anyhow::bail!(
             "{}: checkpoint version {}, this program reads {VERSION}",
             path.display(),
-            cp.version
+            head.version
         );
     }
-    let opts = RunOptions {
-        out: dir.to_path_buf(),
-        quiet,
-        snapshots: cp.snapshots,
-        plots: cp.plots,
-        overwrite: false,
-        checkpoint_every: cp.checkpoint_every,
-    };
     let src = CaseSource {
         file: path.display().to_string(),
         text: String::new(),
     };
-    Ok(match cp.sim.dimension {
-        1 => Resumed::D1(resume_d::<1>(&src, cp, &opts, obs)?),
-        2 => Resumed::D2(resume_d::<2>(&src, cp, &opts, obs)?),
-        _ => Resumed::D3(resume_d::<3>(&src, cp, &opts, obs)?),
+    Ok(match head.dimension {
+        1 => Resumed::D1(resume_d::<1>(&src, &bytes, dir, quiet, obs)?),
+        2 => Resumed::D2(resume_d::<2>(&src, &bytes, dir, quiet, obs)?),
+        3 => Resumed::D3(resume_d::<3>(&src, &bytes, dir, quiet, obs)?),
+        d => anyhow::bail!("{}: dimension {d}", path.display()),
     })
 }
 
@@ -191,15 +195,26 @@ pub enum Resumed {
 
 fn resume_d<const D: usize>(
     src: &CaseSource,
-    cp: Checkpoint,
-    opts: &RunOptions,
+    bytes: &[u8],
+    dir: &Path,
+    quiet: bool,
     obs: &dyn RunObserver,
 ) -> anyhow::Result<RunReport<D>> {
+    let cp: Checkpoint<D> = bincode::deserialize(bytes)
+        .map_err(|e| anyhow::anyhow!("{}: not a blastsph checkpoint ({e})", src.file))?;
+    let opts = RunOptions {
+        out: dir.to_path_buf(),
+        quiet,
+        snapshots: cp.snapshots,
+        plots: cp.plots,
+        overwrite: false,
+        checkpoint_every: cp.checkpoint_every,
+    };
     let case: Case = toml::from_str(&cp.case)
         .map_err(|e| anyhow::anyhow!("{}: the saved case does not read back: {e}", src.file))?;
     let built = src.build::<D>(&case)?;
     let (sim, run, next_out) = (cp.sim, cp.run, cp.next_out);
-    crate::job::run::run_from(built, opts, obs, |r| {
+    crate::job::run::run_from(built, &opts, obs, |r| {
         r.sim.restore(sim)?;
         restore_run(r, run)?;
         Ok(next_out)

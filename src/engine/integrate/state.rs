@@ -7,27 +7,14 @@
 
 use super::{Counters, Simulation};
 use crate::engine::boundary::WallRepulsion;
+use crate::engine::particles::Particles;
 use crate::physics::scheme::Rates;
 use serde::{Deserialize, Serialize};
 
-/// [`Simulation`]'s state (vectors flattened: `[f64; D]` per particle, `D` at a time).
+/// [`Simulation`]'s state.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SimState {
-    pub dimension: usize,
-    pub x: Vec<f64>,
-    pub v: Vec<f64>,
-    pub m: Vec<f64>,
-    pub rho: Vec<f64>,
-    pub e: Vec<f64>,
-    pub h: Vec<f64>,
-    pub p: Vec<f64>,
-    pub c: Vec<f64>,
-    pub mat: Vec<u16>,
-    pub id: Vec<u32>,
-    pub t_burn: Vec<f64>,
-    pub src: Vec<u32>,
-    pub n_real: usize,
-    pub n_fixed_end: usize,
+pub struct SimState<const D: usize> {
+    pub particles: Particles<D>,
     /// Rates of the real particles: `drho, de, divv, mu_max, v_rel_max, dln_rho_planar`,
     /// then `dv` (`D`), per particle.
     pub rates: Vec<f64>,
@@ -46,24 +33,13 @@ pub struct SimState {
     pub evaluated: bool,
 }
 
-fn flat<const D: usize>(v: &[[f64; D]]) -> Vec<f64> {
-    v.iter().flat_map(|a| a.iter().copied()).collect()
-}
-
-fn unflat<const D: usize>(v: &[f64]) -> Vec<[f64; D]> {
-    v.chunks_exact(D)
-        .map(|c| std::array::from_fn(|k| c[k]))
-        .collect()
-}
-
 /// Scalars of a [`Rates`] in the order of [`SimState::rates`].
 const RATE_SCALARS: usize = 6;
 
 impl<const D: usize> Simulation<D> {
     /// The state to save (see the module doc). Individual time steps keep more state (the
     /// bins): a checkpoint is refused there by the caller.
-    pub fn state(&self) -> SimState {
-        let p = &self.particles;
+    pub fn state(&self) -> SimState<D> {
         let mut rates = Vec::with_capacity(self.rates.len() * (RATE_SCALARS + D));
         for r in &self.rates {
             rates.extend([
@@ -77,21 +53,7 @@ impl<const D: usize> Simulation<D> {
             rates.extend_from_slice(&r.dv);
         }
         SimState {
-            dimension: D,
-            x: flat(&p.x),
-            v: flat(&p.v),
-            m: p.m.clone(),
-            rho: p.rho.clone(),
-            e: p.e.clone(),
-            h: p.h.clone(),
-            p: p.p.clone(),
-            c: p.c.clone(),
-            mat: p.mat.clone(),
-            id: p.id.clone(),
-            t_burn: p.t_burn.clone(),
-            src: p.src.clone(),
-            n_real: p.n_real,
-            n_fixed_end: p.n_fixed_end,
+            particles: self.particles.clone(),
             rates,
             rate_pairs: self.rates.iter().map(|r| r.pairs).collect(),
             r0: self.r0.clone(),
@@ -110,50 +72,35 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// Puts a saved state into this simulation, built from the same case; `Err` when the
-    /// state does not fit it (another dimension, inconsistent lengths).
-    pub fn restore(&mut self, s: SimState) -> Result<(), String> {
-        let n = s.m.len();
+    /// state does not fit it (inconsistent lengths).
+    pub fn restore(&mut self, s: SimState<D>) -> Result<(), String> {
+        let p = &s.particles;
+        let n = p.m.len();
         let lens = [
-            s.x.len() / D.max(1),
-            s.v.len() / D.max(1),
-            s.rho.len(),
-            s.e.len(),
-            s.h.len(),
-            s.p.len(),
-            s.c.len(),
-            s.mat.len(),
-            s.id.len(),
-            s.t_burn.len(),
-            s.src.len(),
+            p.x.len(),
+            p.v.len(),
+            p.rho.len(),
+            p.e.len(),
+            p.h.len(),
+            p.p.len(),
+            p.c.len(),
+            p.mat.len(),
+            p.id.len(),
+            p.t_burn.len(),
+            p.src.len(),
         ];
         let rates_ok = s.rates.len() == s.rate_pairs.len() * (RATE_SCALARS + D);
-        if s.dimension != D
-            || lens.iter().any(|&l| l != n)
-            || s.x.len() != n * D
-            || s.n_real > s.n_fixed_end
-            || s.n_fixed_end > n
+        if lens.iter().any(|&l| l != n)
+            || p.n_real > p.n_fixed_end
+            || p.n_fixed_end > n
             || !rates_ok
         {
             return Err(format!(
-                "the saved state does not fit a {D}D simulation ({n} particles, dimension {})",
-                s.dimension
+                "the saved state is inconsistent ({n} particles, {} rates)",
+                s.rate_pairs.len()
             ));
         }
-        let p = &mut self.particles;
-        p.x = unflat(&s.x);
-        p.v = unflat(&s.v);
-        p.m = s.m;
-        p.rho = s.rho;
-        p.e = s.e;
-        p.h = s.h;
-        p.p = s.p;
-        p.c = s.c;
-        p.mat = s.mat;
-        p.id = s.id;
-        p.t_burn = s.t_burn;
-        p.src = s.src;
-        p.n_real = s.n_real;
-        p.n_fixed_end = s.n_fixed_end;
+        self.particles = s.particles;
         self.rates = s
             .rates
             .chunks_exact(RATE_SCALARS + D)
