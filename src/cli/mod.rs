@@ -51,7 +51,7 @@ enum Cmd {
         no_plots: bool,
         /// Write a checkpoint (checkpoint.bin, for `blastsph resume`) every this many
         /// seconds of wall time (0: never; a signal always writes one).
-        #[arg(long, default_value_t = 600.0, value_name = "SECONDS")]
+        #[arg(long, default_value_t = blastsph::job::checkpoint::DEFAULT_EVERY_S, value_name = "SECONDS")]
         checkpoint_every: f64,
         /// Replace an earlier run's files in the output folder (only those its manifest
         /// `blastsph-manifest.txt` names); without it a used folder is refused.

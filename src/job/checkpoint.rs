@@ -23,6 +23,11 @@ use std::path::Path;
 /// The checkpoint's file name in the output folder.
 pub const FILE: &str = "checkpoint.bin";
 
+/// Seconds of wall time between checkpoints unless told otherwise (`blastsph run`, and
+/// every run of a sweep or of the paper's reproduction): only runs longer than this write
+/// one before they end.
+pub const DEFAULT_EVERY_S: f64 = 600.0;
+
 /// Format version of [`Checkpoint`].
 const VERSION: u32 = 1;
 

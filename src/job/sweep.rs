@@ -95,7 +95,7 @@ pub fn run_point(
         snapshots: true,
         plots,
         overwrite,
-        checkpoint_every: None,
+        checkpoint_every: Some(crate::job::checkpoint::DEFAULT_EVERY_S),
     };
     Ok(match c.dimension {
         1 => run::run_with(src.build::<1>(&c)?, &opts, obs)?.summary,
