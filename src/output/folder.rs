@@ -141,16 +141,11 @@ impl OutputFolder {
         })
     }
 
-    /// The folder.
-    pub fn dir(&self) -> &Path {
-        &self.dir
-    }
-
     /// Adds `names` to the manifest (rewritten atomically) before their files are written.
     pub fn add<I: IntoIterator<Item = String>>(&mut self, names: I) -> io::Result<()> {
         let before = self.files.len();
         self.files.extend(names);
-        if self.files.len() == before && self.dir.join(MANIFEST).exists() {
+        if self.files.len() == before {
             return Ok(());
         }
         self.write()
