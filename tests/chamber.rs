@@ -166,67 +166,6 @@ fn bookkeeping(s: &Summary, w: f64) {
     );
 }
 
-/// The heavy-particle options (`crate::engine::refine` with the volume floor on h, the larger-h
-/// pair kernel and the thermal conductivity) on a 20 x 20 chamber for 0.4 ms: the single
-/// products particle splits as it expands, and every split conserves mass and energy
-/// (the run's drift stays at the level of the time integration), with the particle count
-/// grown by exactly 3 per split; with the built-in hybrid density and with the gas number
-/// density (`scheme.density = "gas_number"`).
-#[test]
-fn products_particles_split_conserving_mass_and_energy() {
-    for density in ["hybrid", "gas_number"] {
-        split_run(density);
-    }
-}
-
-fn split_run(density: &str) {
-    let out = std::env::temp_dir().join(format!(
-        "blastsph-split-test-{density}-{}",
-        std::process::id()
-    ));
-    let src = CaseSource::resolve("chamber-air").unwrap();
-    // the paper's scheme with the heavy-particle options and the paper's layout (one
-    // products particle), as these options were built for
-    let mut overrides: Vec<String> = [
-        "scheme.kind=paper",
-        "scheme.continuity=mixed",
-        "scheme.momentum=mixed",
-        "scheme.energy=own_pressure",
-        "chamber.charge_refine=1",
-        "time.courant=0.15",
-        "chamber.cells=20",
-        "time.end=4e-4",
-        "smoothing.volume_floor=true",
-        "scheme.pair_kernel=max_h",
-        "scheme.conductivity=1",
-        "refine.split=true",
-        "refine.max_growth=2",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    overrides.push(format!("scheme.density={density}"));
-    let points = [Point {
-        label: "split".into(),
-        overrides,
-    }];
-    let s = sweep::run_all(&src, &points, &out, 1, 1, false, &NoObserver)
-        .unwrap()
-        .remove(0);
-    let _ = std::fs::remove_dir_all(&out);
-    assert_eq!(s.status, Status::Completed, "{:?}", s.error);
-    let splits = s.counters.splits;
-    assert!(splits >= 1, "no split");
-    assert_eq!(s.particles as u64, 400 + 3 * splits);
-    assert!(s.mass_drift.abs() < 1e-12);
-    let tnt = 1630.0 * 0.025 * 0.025;
-    let m = s.mass_by_material["tnt"];
-    assert!((m - tnt).abs() < 1e-12 * tnt, "{m}");
-    let drift = s.energy_drift;
-    assert!(drift.abs() < 1e-3, "energy drift {drift}");
-    assert_eq!(s.escaped_particles, 0);
-}
-
 /// The chamber at `cells` x `cells` to `end` (s), unperturbed and with its initial
 /// positions perturbed at the 1e-12 relative level with three seeds
 /// (`particles.perturbation`), run two at a time.
@@ -261,37 +200,16 @@ fn perturbed_runs(case: &str, cells: usize, end: Option<f64>, extra: &[&str]) ->
     s
 }
 
-/// The chamber scheme built in until 2026-12-15: the paper's scheme with the gas number
-/// density and its partner forms, the heavy-particle options (volume floor, splitting, the
-/// larger-h pair kernel, conductivity), on the paper's particle layout (one products particle
-/// per cell). The paper's scheme in its own forms fails at the first step on this layout
-/// (an air particle beside the products at negative density).
-const PREVIOUS_SCHEME: [&str; 12] = [
-    "scheme.kind=paper",
-    "scheme.density=gas_number",
-    "scheme.continuity=mixed",
-    "scheme.momentum=mixed",
-    "scheme.energy=own_pressure",
-    "scheme.pair_kernel=max_h",
-    "scheme.conductivity=1",
-    "smoothing.volume_floor=true",
-    "refine.split=true",
-    "refine.max_growth=8",
-    "chamber.charge_refine=1",
-    "time.courant=0.15",
-];
-
 /// Robust answers: perturbing the initial positions at the 1e-12 relative level moves no
 /// gauge peak by 2 % or more and no arrival by 5 % or more (contact shield 1.0, 30 x 30,
-/// the incident shocks to 0.3 ms), on the default scheme and on the previous chamber
-/// scheme ([`PREVIOUS_SCHEME`]). Measured on 2026-12-15 (night): the default's peaks within
-/// 2.4e-11 (relative), the previous scheme's the same to 7 digits. The
-/// default moved the peaks by up to 5.9 % before its corrected gradients were regularised
+/// the incident shocks to 0.3 ms), on the default scheme. Measured on 2026-12-15 (night):
+/// the peaks within 2.4e-11 (relative). The default moved the peaks by up to 5.9 % before its corrected gradients were regularised
 /// (`riemann::GRADIENT_REGULARISATION`, docs/multimaterial.md section 7).
 #[test]
 fn gauge_peaks_do_not_depend_on_1e_12_perturbations() {
-    for (name, set) in [("default", &[][..]), ("previous", &PREVIOUS_SCHEME[..])] {
-        let s = perturbed_runs("chamber-contact", 30, Some(3e-4), set);
+    {
+        let name = "default";
+        let s = perturbed_runs("chamber-contact", 30, Some(3e-4), &[]);
         let base = &s[0];
         for (k, r) in s.iter().enumerate().skip(1) {
             for g in 0..base.gauges.len() {

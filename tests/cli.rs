@@ -202,7 +202,7 @@ fn bad_values_are_refused_by_key_and_write_nothing() {
             "> 1",
         ),
         ("time.output_times=[0.1,inf]", "time.output_times", "finite"),
-        ("scheme.conductivity=-1", "scheme.conductivity", ">= 0"),
+        ("scheme.shock_slope=-1", "scheme.shock_slope", ">= 0"),
         ("smoothing.h_min=-1", "smoothing.h_min", ">= 0"),
         ("smoothing.h_max=1e-9", "smoothing.h_max", "no neighbours"),
         ("smoothing.neighbours=0", "smoothing.neighbours", ">= 2"),

@@ -62,26 +62,21 @@ fn sod_with_individual_steps_matches_exact_solution() {
     assert!(share < 0.9, "no particle sleeps: {share}");
 }
 
-/// The 2D chamber (20 x 20, TNT in air, walls, symmetry planes, splitting) with
-/// individual steps: the same state after a number of substeps with 1 and 2 threads.
+/// The 2D Sedov blast (50 x 50, symmetry planes at x = 0 and y = 0, rigid walls at the
+/// far faces) on the paper's scheme with individual steps: the same state after a number
+/// of substeps with 1 and 2 threads (150: the paper's continuity density, which this test
+/// does not judge, reaches a negative density in the blast's core at substep 244).
 #[test]
 fn individual_steps_do_not_depend_on_thread_count() {
-    // on the paper's scheme with the gas number density (the Riemann scheme of the
-    // chamber cases takes no individual steps)
     let set = [
-        "chamber.cells=20",
+        "particles.spacing=0.01",
+        "domain.faces.x_max=wall",
+        "domain.faces.y_max=wall",
         "time.levels=8",
         "scheme.kind=paper",
-        "scheme.density=gas_number",
-        "scheme.continuity=mixed",
-        "scheme.momentum=mixed",
-        "scheme.energy=own_pressure",
-        "chamber.charge_refine=1",
-        "smoothing.volume_floor=true",
-        "refine.split=true",
     ];
-    let a = state_after::<2>("chamber-air", &set, 300, 1);
-    let b = state_after::<2>("chamber-air", &set, 300, 2);
+    let a = state_after::<2>("sedov2d", &set, 150, 1);
+    let b = state_after::<2>("sedov2d", &set, 150, 2);
     assert!(a == b, "states differ between 1 and 2 threads");
 }
 

@@ -160,7 +160,7 @@ fn summation_density_is_the_state_density() {
         sim.advance(f64::INFINITY).unwrap();
     }
     let mut q = sim.particles.clone();
-    blastsph::physics::scheme::summation_density(&mut q, &sim.neighbours, sim.scheme.pair_kernel);
+    blastsph::physics::scheme::summation_density(&mut q, &sim.neighbours);
     let n = q.n_real;
     assert_eq!(q.rho[..n], sim.particles.rho[..n]);
 }
@@ -288,16 +288,23 @@ fn homologous_expansion_in_planar_cylindrical_spherical_geometry() {
 
 /// TNT products expanding into air (density ratio 1630:1) in 1D: the run stays physical
 /// (no NaN, positive densities: `advance` checks both), particles keep their order (no
-/// crossing), total energy is conserved and the air is pushed by a shock. On the paper's
-/// scheme with the volume continuity form (as `tnt-slab-free` ran until 2026-12-15): on
-/// the default Riemann scheme the last two air particles beside the products swap places
-/// by 6 us (measured 2026-12-15, with either density; open, docs/multimaterial.md).
+/// crossing), total energy is conserved and the air is pushed by a shock; on the default
+/// scheme, with the air at 4 times and at 1 times the TNT spacing (5e-5 m). Before the
+/// Thomas-Couchman core of the Riemann pair gradient (2026-12-21) the first two air
+/// particles swapped places within 0.18 us at every spacing; the paper's scheme stops at
+/// its first step here (an air particle at negative density).
 #[test]
 fn tnt_expanding_into_air_runs_cleanly() {
+    for air in ["2.0e-4", "5.0e-5"] {
+        tnt_into_air(air);
+    }
+}
+
+fn tnt_into_air(air_spacing: &str) {
     let src = CaseSource::resolve("tnt-slab-free").unwrap();
     let text = src.text.replace(
         "[[regions]]\nname = \"tnt\"",
-        "[[regions]]\nname = \"air\"\nmaterial = \"air\"\nshape = { type = \"box\", min = [-0.05], max = [0.0] }\nspacing = 2.0e-4\n\n[[regions]]\nname = \"tnt\"",
+        &format!("[[regions]]\nname = \"air\"\nmaterial = \"air\"\nshape = {{ type = \"box\", min = [-0.05], max = [0.0] }}\nspacing = {air_spacing}\n\n[[regions]]\nname = \"tnt\""),
     );
     assert!(text.contains("name = \"air\""));
     let src = CaseSource {
@@ -309,8 +316,6 @@ fn tnt_expanding_into_air_runs_cleanly() {
             "particles.spacing=5e-5".into(),
             "time.end=6e-6".into(),
             "time.output_every=0".into(),
-            "scheme.kind=paper".into(),
-            "scheme.continuity=volume".into(),
         ])
         .unwrap();
     let mut sim = src.build::<1>(&c).unwrap().sim;
@@ -332,7 +337,7 @@ fn tnt_expanding_into_air_runs_cleanly() {
     let mut k: Vec<usize> = (0..p.n_real).collect();
     k.sort_by(|&a, &b| p.x[a][0].partial_cmp(&p.x[b][0]).unwrap());
     let now: Vec<u32> = k.iter().map(|&i| p.id[i]).collect();
-    assert_eq!(now, order, "particles crossed");
+    assert_eq!(now, order, "air at {air_spacing} m: particles crossed");
     let drift = sim.total_energy() / e0 - 1.0;
     assert!(drift.abs() < 0.01, "energy drift {drift}");
     let air = sim.materials.iter().position(|m| m.name == "air").unwrap() as u16;
@@ -340,7 +345,10 @@ fn tnt_expanding_into_air_runs_cleanly() {
         .filter(|&i| p.mat[i] == air)
         .map(|i| p.p[i])
         .fold(0.0, f64::max);
-    println!("tnt-air: energy drift {drift:.2e}, peak air pressure {p_air_max:.3e} Pa");
+    println!(
+        "tnt-air, air at {air_spacing} m: energy drift {drift:.2e}, peak air pressure \
+         {p_air_max:.3e} Pa"
+    );
     assert!(p_air_max > 1e7, "air not shocked: {p_air_max}");
 }
 

@@ -49,24 +49,14 @@ fn gas_at_rest_in_a_closed_box_stays_at_rest() {
 }
 
 /// A hot gas slug (1000:1 pressure ratio) bouncing between rigid walls for many transits:
-/// no particle ever leaves the box, the run stays physical and conserves energy. Uses the
-/// paper's scheme in the chamber's earlier forms (hybrid density, mixed forms, own-pressure
-/// energy); with the volume
-/// continuity density alone a particle at the far wall runs to zero density at 31 us.
+/// no particle ever leaves the box, the run stays physical and conserves energy, on the
+/// default scheme.
 #[test]
 fn shocked_gas_never_leaves_the_box() {
     let src = boxed_gas(
         "[[regions]]\nmaterial = \"air\"\nshape = { type = \"box\", min = [0.0, 0.0], max = [0.05, 0.1] }\ne = 2.5e8\n",
     );
-    let mut c = src
-        .parse(&[
-            "scheme.kind=paper".into(),
-            "scheme.density=hybrid".into(),
-            "scheme.continuity=mixed".into(),
-            "scheme.momentum=mixed".into(),
-            "scheme.energy=own_pressure".into(),
-        ])
-        .unwrap();
+    let mut c = src.parse(&[]).unwrap();
     c.regions.swap(0, 1); // the hot slug first, in priority order
     let mut sim = src.build::<2>(&c).unwrap().sim;
     sim.evaluate();

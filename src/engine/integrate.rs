@@ -19,7 +19,6 @@
 use crate::engine::boundary::{self, Plane, WallRepulsion};
 use crate::engine::neighbors::{self, Candidates, Grid, NeighbourList};
 use crate::engine::particles::Particles;
-use crate::engine::refine::{self, RefineParams};
 use crate::engine::smoothing::{self, SmoothingMode, SmoothingParams};
 use crate::engine::timebins::TimeBins;
 use crate::engine::timing::{Lap, PhaseTimes};
@@ -50,11 +49,9 @@ pub struct Counters {
     /// Energy added by clipping negative internal energies at zero, J/m^(3-d) (planar
     /// mass, without the quasi-1D shell factor).
     pub e_clip_energy: f64,
-    /// Hybrid density: particle updates given the same-material summation density
-    /// (interior particles, and interface particles whose continuity density fell below it).
+    /// Density floor (`DensityPlan::Floor`): particle updates given their number density
+    /// outright or lifted to the same-material summation density.
     pub rho_resummed: u64,
-    /// Particles split into `2^D` daughters ([`crate::engine::refine`]).
-    pub splits: u64,
     /// Individual time steps: particles woken by the limiter (their step cut short).
     #[serde(default)]
     pub woken: u64,
@@ -145,16 +142,12 @@ pub struct Simulation<const D: usize> {
     pub(super) wall: WallRepulsion,
     /// Work done by the wall repulsion so far, J/m^(3-d) (diagnostic).
     pub wall_work: f64,
-    /// Summation targets of the hybrid density at the current positions.
-    hybrid: Vec<(f64, bool)>,
+    /// The density floor's targets at the current positions (`DensityPlan::Floor`).
+    floor: Vec<(f64, bool)>,
     /// How the density is updated, as decided by the scheme at the last evaluation.
     density_plan: DensityPlan,
     evaluated: bool,
     dt_first: f64,
-    /// Particle splitting ([`crate::engine::refine`]); off by default.
-    pub refine: RefineParams,
-    /// Number of real particles at the first split check (bounds the growth).
-    n_initial: usize,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -198,14 +191,12 @@ impl<const D: usize> Simulation<D> {
             v_half: Vec::new(),
             rho_half: Vec::new(),
             e_half: Vec::new(),
-            hybrid: Vec::new(),
+            floor: Vec::new(),
             density_plan: DensityPlan::Continuity,
             wall: WallRepulsion::default(),
             wall_work: 0.0,
             evaluated: false,
             dt_first: 0.0,
-            refine: RefineParams::default(),
-            n_initial: 0,
         }
     }
 
@@ -226,7 +217,7 @@ impl<const D: usize> Simulation<D> {
                 + self.geo.capacity())
                 * 8
             + self.v_half.capacity() * size_of::<Vector<D>>()
-            + self.hybrid.capacity() * 16
+            + self.floor.capacity() * 16
     }
 
     /// Per material: whether its EOS is a gas (the chamber gas and the products).
@@ -241,45 +232,6 @@ impl<const D: usize> Simulation<D> {
             .enumerate()
             .filter(|&(k, &g)| k < 64 && g)
             .fold(0, |mask, (k, _)| mask | 1 << k)
-    }
-
-    /// Splits the real particles that have grown much bigger than their neighbours
-    /// ([`crate::engine::refine`]) and re-evaluates the rates; needs the neighbour lists of the
-    /// current positions (as left by [`Simulation::advance`]).
-    fn refine_particles(&mut self) {
-        let p = &self.particles;
-        if self.n_initial == 0 {
-            self.n_initial = p.n_real;
-        }
-        let room = (self.refine.max_growth * self.n_initial as f64) as usize;
-        let per = (1usize << D) - 1;
-        if p.n_real + per > room {
-            return;
-        }
-        let gas = self.gas_materials();
-        let mut which = refine::candidates(
-            p,
-            &self.neighbours,
-            self.refine.ratio(D),
-            &gas,
-            self.refine.beside_liquids,
-        );
-        which.truncate((room - p.n_real) / per);
-        if which.is_empty() {
-            return;
-        }
-        let mut next_id = p.id[..p.n_fixed_end].iter().copied().max().unwrap_or(0) + 1;
-        let margin = 2.0 * self.wall.range();
-        refine::split(
-            &mut self.particles,
-            &which,
-            &self.planes,
-            margin,
-            &mut next_id,
-        );
-        self.counters.splits += which.len() as u64;
-        self.h_old = self.particles.h[..self.particles.n_real].to_vec();
-        self.evaluate();
     }
 
     /// Pressure and sound speed of real and fixed particles from their EOS, or from the
@@ -395,7 +347,6 @@ impl<const D: usize> Simulation<D> {
                     &self.cands,
                     &self.h_old,
                     &self.smoothing,
-                    self.scheme.gas_mask,
                 );
                 self.counters.h_bound_hits += hits as u64;
                 self.timing.smoothing_s += lap.lap();
@@ -403,15 +354,10 @@ impl<const D: usize> Simulation<D> {
             SmoothingMode::Density => {
                 // with a kernel-sum density: two fixed-point sweeps rho(h) -> h(rho)
                 for _ in 0..if plan.is_sum() { 2 } else { 1 } {
-                    if let DensityPlan::Sum(mode) = plan {
+                    if plan.is_sum() {
                         self.refresh_neighbours();
                         lap.lap();
-                        scheme::sum_density(
-                            mode,
-                            &mut self.particles,
-                            &self.neighbours,
-                            self.scheme.pair_kernel,
-                        );
+                        scheme::summation_density(&mut self.particles, &self.neighbours);
                         self.timing.density_s += lap.lap();
                     }
                     let hits =
@@ -430,12 +376,11 @@ impl<const D: usize> Simulation<D> {
         if let Some(changed) = plan.apply(
             &mut self.particles,
             &self.neighbours,
-            self.scheme.pair_kernel,
             scheme::DensityMaterials {
                 gas: &gas,
                 rho0: &rho0,
             },
-            &mut self.hybrid,
+            &mut self.floor,
             quasi_1d.then_some(&self.geo[..]),
         ) {
             self.counters.rho_resummed += changed as u64;
@@ -451,7 +396,7 @@ impl<const D: usize> Simulation<D> {
             &self.particles,
             &self.neighbours,
             geo.as_ref(),
-            &self.hybrid,
+            &self.floor,
             &mut self.scratch,
             &mut self.rates,
         );
@@ -516,11 +461,6 @@ impl<const D: usize> Simulation<D> {
         } else {
             self.step_once(dt_limit)?
         };
-        if self.refine.split && self.geometry == scheme::Geometry::Planar && self.synchronised() {
-            let mut lap = Lap::start();
-            self.refine_particles();
-            self.timing.refine_s += lap.lap();
-        }
         Ok(dt)
     }
 
@@ -651,8 +591,8 @@ impl<const D: usize> Simulation<D> {
         let active = self.bins.take_active();
         self.evaluate_with(Some(&active));
         lap.lap();
-        // the closing kick of the active particles (the hybrid targets of the inactive
-        // ones are NaN: their densities are kept)
+        // the closing kick of the active particles (the inactive ones have no floor
+        // target: their densities are kept)
         let halves: Vec<Option<f64>> = (0..n)
             .map(|i| active[i].then(|| 0.5 * self.bins.step_of(i)))
             .collect();
@@ -765,8 +705,8 @@ impl<const D: usize> Simulation<D> {
     /// velocity, energy and (unless it is a kernel sum, which `evaluate` has just
     /// computed at the new positions and must not be overwritten by the
     /// continuity-integrated value) density from their half-step values and the new
-    /// rates; a negative internal energy clipped at zero and counted; then the hybrid
-    /// bound of the evaluation, which the kick must not undo.
+    /// rates; a negative internal energy clipped at zero and counted; then the density
+    /// floor of the evaluation, which the kick must not undo.
     fn closing_kick(&mut self, half: impl Fn(usize) -> Option<f64>) {
         let n = self.particles.n_real;
         let p = &mut self.particles;
@@ -794,7 +734,7 @@ impl<const D: usize> Simulation<D> {
         self.counters.e_clip_energy += clip_energy;
         self.counters.e_clipped += clipped;
         if self.density_plan.bounds_after_kick() {
-            scheme::apply_hybrid(&mut self.particles.rho[..n], &self.hybrid);
+            scheme::apply_floor(&mut self.particles.rho[..n], &self.floor);
         }
     }
 

@@ -3,7 +3,7 @@
 //! Owns the structure-of-arrays particle state ([`particles`]), the O(N) cell-grid
 //! neighbour search ([`neighbors`]), boundaries (symmetry planes, rigid walls with their
 //! two kinds of virtual particles: [`boundary`]), the adaptive smoothing length
-//! ([`smoothing`]), particle splitting ([`refine`]) and the leapfrog integrator
+//! ([`smoothing`]) and the leapfrog integrator
 //! ([`integrate`]), which is the only place that advances time, with its step control
 //! ([`step_control`]) and its quasi-1D bookkeeping ([`geometry`]).
 //!
@@ -15,7 +15,6 @@ pub mod geometry;
 pub mod integrate;
 pub mod neighbors;
 pub mod particles;
-pub mod refine;
 pub mod smoothing;
 pub mod step_control;
 pub mod timebins;

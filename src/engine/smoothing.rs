@@ -48,16 +48,6 @@ pub struct SmoothingParams {
     pub h_min: f64,
     /// Ceiling on `h`, m (0 = none).
     pub h_max: f64,
-    /// With [`SmoothingMode::Adaptive`]: `h_i` is never below eq. (20) of its own volume,
-    /// `c_d (N0 m_i/rho_i)^(1/d)` (within the per-step bounds). With the paper's masses
-    /// (rho x cell area) a products particle is 1000 times heavier than the air around it:
-    /// by the neighbour count alone its kernel stays the size of the air's, far smaller
-    /// than its own volume once it expands, and its summation density (self term
-    /// `m W(0, h)`) cannot fall below hundreds of kg/m^3. Use with
-    /// [`crate::physics::scheme::PairKernel::MaxH`]. Gases only: a liquid's spray particles would
-    /// otherwise grow their kernels without bound as they separate (measured: a cavitated
-    /// water particle at 3 kg/m^3 with h = 0.19 m set a time step of 2.4e-8 s).
-    pub volume_floor: bool,
 }
 
 impl Default for SmoothingParams {
@@ -71,7 +61,6 @@ impl Default for SmoothingParams {
             grow: 1.2,
             h_min: 0.0,
             h_max: 0.0,
-            volume_floor: false,
         }
     }
 }
@@ -168,15 +157,12 @@ pub fn gather_candidates<const D: usize>(
 
 /// Correction step of section 4.4 for all real particles. `h_old` is `h` at the start of
 /// the step; `cands` are the candidates of [`gather_candidates`] at the current positions.
-/// The volume floor applies to the materials `k` with bit `k` of
-/// `floor_mask` set (the gases). Returns the number of particles for which a bound was
-/// applied.
+/// Returns the number of particles for which a bound was applied.
 pub fn correct<const D: usize>(
     p: &mut Particles<D>,
     cands: &Candidates,
     h_old: &[f64],
     prm: &SmoothingParams,
-    floor_mask: u64,
 ) -> usize {
     let n0 = prm.target(D) as f64;
     let tol = (prm.tolerance * n0).max(0.5);
@@ -207,12 +193,6 @@ pub fn correct<const D: usize>(
                 }
                 h = hn;
             }
-            if prm.volume_floor && p.mat[i] < 64 && floor_mask >> p.mat[i] & 1 == 1 {
-                let h_vol = crate::physics::kernel::initial_h(D, n0 as usize, p.m[i], p.rho[i]);
-                if h_vol > h {
-                    (h, hit) = prm.clamp(h_vol, h_old[i]);
-                }
-            }
             (h, hit)
         })
         .collect();
@@ -229,61 +209,77 @@ mod tests {
     use super::*;
     use crate::engine::particles::Seed;
 
-    /// A particle 25 times heavier than its lattice neighbours at their density has the
-    /// volume of 25 of them: by the count alone its `h` is the lattice's, with the volume
-    /// floor it is eq. (20) of its own volume, `c_d (N0 m / rho)^(1/2)` = 5 x the lattice's.
+    /// On a jittered 2D lattice, from smoothing lengths 0.9 and 1.15 times the lattice
+    /// value, the correction step brings every interior particle's neighbour count
+    /// (counted by brute force over all particles within `2 h`, itself included, as the
+    /// candidates of section 4.4 are) within the tolerance of the
+    /// target, 21 in 2D, unless a per-step bound stopped it (and then `h` sits on that
+    /// bound).
     #[test]
-    fn volume_floor_gives_a_heavy_particle_the_smoothing_length_of_its_volume() {
-        let dx = 0.01;
-        let mut seeds = Vec::new();
-        for i in 0..30 {
-            for j in 0..30 {
-                seeds.push(Seed::<2> {
-                    x: [i as f64 * dx, j as f64 * dx],
-                    v: [0.0; 2],
-                    m: 1.0 * dx * dx,
-                    rho: 1.0,
-                    e: 1.0,
-                    h: 1.3 * dx,
-                    mat: 0,
-                    t_burn: f64::INFINITY,
-                });
-            }
-        }
-        let centre = 15 * 30 + 15;
-        seeds[centre].m *= 25.0;
-        let base = Particles::from_seeds(&seeds, &[]);
-        let grid = Grid::build(&base.x, 0.02);
-        let h_old = base.h.clone();
-        let mut prm = SmoothingParams {
-            grow: 100.0,
+    fn correction_reaches_the_target_neighbour_count() {
+        let (n, dx) = (30usize, 0.01);
+        let mut u = 0x9e37_79b9_7f4a_7c15u64;
+        let mut jitter = move || {
+            u ^= u << 13;
+            u ^= u >> 7;
+            u ^= u << 17;
+            (u >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let prm = SmoothingParams {
             max_iterations: 20,
             ..Default::default()
         };
-        let mut grid_cands = Candidates::default();
-        gather_candidates(&mut grid_cands, &grid, &base.x, &base.h, &h_old, &prm, None);
-        let grid = &grid_cands;
-        let mut p = base.clone();
-        correct(&mut p, grid, &h_old, &prm, 1);
-        let h_lattice = crate::physics::kernel::initial_h(2, prm.target(2), dx * dx, 1.0);
-        assert!(
-            p.h[centre] < 1.5 * h_lattice,
-            "{} vs {h_lattice}",
-            p.h[centre]
-        );
-        prm.volume_floor = true;
-        let mut q = base.clone();
-        correct(&mut q, grid, &h_old, &prm, 1);
-        // not for a material outside the mask (a liquid)
-        let mut r = base.clone();
-        correct(&mut r, grid, &h_old, &prm, 0);
-        assert!((r.h[centre] - p.h[centre]).abs() < 1e-15);
-        assert!(
-            (q.h[centre] - 5.0 * h_lattice).abs() < 1e-12 * h_lattice,
-            "{}",
-            q.h[centre]
-        );
-        // the lattice particles are unchanged by the floor (their count-based h is larger)
-        assert!((q.h[centre + 100] - p.h[centre + 100]).abs() < 1e-15);
+        let h0 = crate::physics::kernel::initial_h(2, prm.target(2), dx * dx, 1.0);
+        for start in [0.9, 1.15] {
+            let mut seeds = Vec::new();
+            for i in 0..n {
+                for j in 0..n {
+                    seeds.push(Seed::<2> {
+                        x: [
+                            (i as f64 + 0.3 * jitter()) * dx,
+                            (j as f64 + 0.3 * jitter()) * dx,
+                        ],
+                        v: [0.0; 2],
+                        m: dx * dx,
+                        rho: 1.0,
+                        e: 1.0,
+                        h: start * h0,
+                        mat: 0,
+                        t_burn: f64::INFINITY,
+                    });
+                }
+            }
+            let mut p = Particles::from_seeds(&seeds, &[]);
+            // cells no smaller than the largest candidate radius, 2 h_upper
+            let grid = Grid::build(&p.x, 2.0 * prm.grow * start * h0 * (1.0 + 1e-9));
+            let h_old = p.h.clone();
+            let mut cands = Candidates::default();
+            gather_candidates(&mut cands, &grid, &p.x, &p.h, &h_old, &prm, None);
+            correct(&mut p, &cands, &h_old, &prm);
+            let n0 = prm.target(2) as f64;
+            let tol = (prm.tolerance * n0).max(0.5);
+            let mut checked = 0;
+            for i in 0..p.n_real {
+                let x = p.x[i];
+                let inner = |c: f64| c > 4.0 * dx && c < (n as f64 - 5.0) * dx;
+                if !(inner(x[0]) && inner(x[1])) {
+                    continue;
+                }
+                let count = (0..p.n_real)
+                    .filter(|&j| {
+                        crate::vector::norm2(&crate::vector::sub(&x, &p.x[j]))
+                            < 4.0 * p.h[i] * p.h[i]
+                    })
+                    .count() as f64;
+                let on_bound = (p.h[i] - prm.shrink * h_old[i]).abs() < 1e-15
+                    || (p.h[i] - prm.grow * h_old[i]).abs() < 1e-15;
+                assert!(
+                    (count - n0).abs() <= tol || on_bound,
+                    "start {start}: particle {i} has {count} neighbours (target {n0})"
+                );
+                checked += 1;
+            }
+            assert!(checked > 300, "{checked}");
+        }
     }
 }

@@ -18,7 +18,7 @@ pub struct PhaseTimes {
     pub smoothing_s: f64,
     /// The interacting-pair lists.
     pub neighbours_s: f64,
-    /// Kernel-sum and hybrid densities.
+    /// Kernel-sum densities and the density floor.
     pub density_s: f64,
     /// The scheme's pair rates (the force loop).
     pub rates_s: f64,
@@ -26,8 +26,6 @@ pub struct PhaseTimes {
     pub walls_s: f64,
     /// Step size, kicks, drift, crossings and the state checks.
     pub step_s: f64,
-    /// Particle splitting.
-    pub refine_s: f64,
 }
 
 impl PhaseTimes {
@@ -37,7 +35,7 @@ impl PhaseTimes {
     }
 
     /// `(phase, seconds)` in step order.
-    pub fn rows(&self) -> [(&'static str, f64); 10] {
+    pub fn rows(&self) -> [(&'static str, f64); 9] {
         [
             ("eos", self.eos_s),
             ("ghosts", self.ghosts_s),
@@ -48,7 +46,6 @@ impl PhaseTimes {
             ("rates", self.rates_s),
             ("walls", self.walls_s),
             ("step", self.step_s),
-            ("refine", self.refine_s),
         ]
     }
 
@@ -67,7 +64,6 @@ impl PhaseTimes {
             rates_s: d(6),
             walls_s: d(7),
             step_s: d(8),
-            refine_s: d(9),
         }
     }
 

@@ -354,7 +354,6 @@ fn simulation<const D: usize>(
         planes,
     );
     sim.set_geometry(case.geometry);
-    sim.refine = case.refine;
     sim
 }
 

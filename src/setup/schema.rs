@@ -1,7 +1,7 @@
 //! The case schema: the serde structs of a case file, one per table (`[domain]`, `[time]`,
 //! `[particles]`, `[[regions]]` with their shape and layout, `[blast]`, `[[gauges]]`), and
 //! the face names of the domain. The tables owned by other parts are named from there
-//! (`[scheme]`, `[smoothing]`, `[refine]`, `[equilibrium]`, `[reference]`); the
+//! (`[scheme]`, `[smoothing]`, `[equilibrium]`, `[reference]`); the
 //! `[chamber]` table is defined here and expanded by [`crate::setup::chamber`].
 //! See the README for the format; the built-in cases in `cases/` are examples.
 
@@ -32,9 +32,6 @@ pub struct Case {
     pub scheme: SchemeParams,
     #[serde(default)]
     pub smoothing: SmoothingParams,
-    /// Particle splitting ([`crate::engine::refine`]).
-    #[serde(default)]
-    pub refine: crate::engine::refine::RefineParams,
     #[serde(default)]
     pub particles: ParticleSpec,
     /// Materials defined or overridden by the case (built-ins: `tnt`, `water`, `water_mg`,

@@ -1,6 +1,6 @@
 //! Validation of a parsed case, one function per table, in the order the errors are
 //! reported (the first failing check is the error): dimension, `[equilibrium]`, geometry,
-//! `[domain]`, `[time]`, `[scheme]` (its own [`SchemeParams::check`]), `[refine]`,
+//! `[domain]`, `[time]`, `[scheme]` (its own [`SchemeParams::check`]),
 //! `[smoothing]`, `[particles]`, `[materials]`, `[[regions]]`, `[blast]`, `[[gauges]]`.
 //! Also the `[chamber]` table: checked and expanded into the domain, regions and gauges
 //! before the rest is validated.
@@ -84,7 +84,6 @@ impl CaseSource {
         c.scheme
             .check(c.geometry)
             .map_err(|e| self.err(e.key, e.message))?;
-        self.check_refine(c)?;
         self.check_smoothing(c)?;
         self.check_particles(c)?;
         let mats = self.materials(c)?;
@@ -218,33 +217,6 @@ impl CaseSource {
                      (h from a summation density over every particle); use levels = 0",
                 ));
             }
-        }
-        Ok(())
-    }
-
-    /// `[refine]` (checked only when splitting is on).
-    fn check_refine(&self, c: &Case) -> Result<(), CaseError> {
-        let rf = &c.refine;
-        if rf.split && !(rf.ratio == 0.0 || rf.ratio > 1.0) {
-            return Err(self.err(
-                "refine.ratio",
-                format!(
-                    "expected a split ratio > 1 (or 0 for 2^d + 1), got {}",
-                    rf.ratio
-                ),
-            ));
-        }
-        if rf.split && !(rf.max_growth >= 1.0) {
-            return Err(self.err(
-                "refine.max_growth",
-                format!("expected a growth bound >= 1, got {}", rf.max_growth),
-            ));
-        }
-        if rf.split && c.geometry != Geometry::Planar {
-            return Err(self.err(
-                "refine.split",
-                "particle splitting needs planar geometry (not quasi-1D)",
-            ));
         }
         Ok(())
     }
@@ -539,20 +511,34 @@ mod tests {
     use crate::setup::case::CaseSource;
     use crate::setup::tests::src;
 
+    /// The options removed on 2026-12-21 (issue 13) are unknown keys now: a case that
+    /// still names one is refused with the key, not run with a different scheme.
     #[test]
-    fn bad_refine_keys_are_rejected_by_name() {
+    fn removed_options_are_refused_by_name() {
         let s = CaseSource::resolve("chamber-air").unwrap();
-        let e = s
-            .parse(&["refine.split=true".into(), "refine.ratio=0.5".into()])
-            .unwrap_err();
-        assert_eq!(e.key, "refine.ratio", "{e}");
-        let e = s
-            .parse(&["refine.split=true".into(), "refine.max_growth=0.5".into()])
-            .unwrap_err();
-        assert_eq!(e.key, "refine.max_growth", "{e}");
-        let e = s.parse(&["refine.splitt=true".into()]).unwrap_err();
-        assert!(e.message.contains("splitt"), "{e}");
-        assert!(s.parse(&["refine.split=true".into()]).is_ok());
+        for o in [
+            "refine.split=true",
+            "smoothing.volume_floor=true",
+            "scheme.continuity=mixed",
+            "scheme.momentum=symmetric",
+            "scheme.energy=own_pressure",
+            "scheme.pair_kernel=max_h",
+            "scheme.conductivity=1",
+        ] {
+            let e = s.parse(&[o.into()]).unwrap_err();
+            let key = o.split('=').next().unwrap();
+            // the first unknown part of the key: the table (`refine`) or the field
+            let (table, leaf) = key.split_once('.').unwrap();
+            let m = e.to_string();
+            assert!(
+                m.contains(&format!("`{leaf}`")) || m.contains(&format!("`{table}`")),
+                "{o}: {m}"
+            );
+        }
+        for bad in ["hybrid", "number"] {
+            let e = s.parse(&[format!("scheme.density={bad}")]).unwrap_err();
+            assert!(e.to_string().contains("density"), "{e}");
+        }
     }
 
     #[test]
@@ -561,23 +547,15 @@ mod tests {
         let s = CaseSource::resolve("free-air-sphere").unwrap();
         assert!(s.parse(&[]).is_ok());
         assert!(s.parse(&["scheme.density=gas_number".into()]).is_ok());
-        for bad in ["summation", "hybrid"] {
-            let e = s.parse(&[format!("scheme.density={bad}")]).unwrap_err();
-            assert_eq!(e.key, "scheme.density", "{e}");
-        }
+        let e = s.parse(&["scheme.density=summation".into()]).unwrap_err();
+        assert_eq!(e.key, "scheme.density", "{e}");
     }
 
     #[test]
     fn riemann_scheme_refuses_the_paper_schemes_options() {
         let s = CaseSource::resolve("chamber-air").unwrap();
         assert!(s.parse(&[]).is_ok());
-        for (key, value) in [
-            ("continuity", "volume"),
-            ("momentum", "symmetric"),
-            ("energy", "own_pressure"),
-            ("alpha", "0.5"),
-            ("conductivity", "1"),
-        ] {
+        for (key, value) in [("alpha", "0.5"), ("beta", "2"), ("eta", "0.2")] {
             let e = s.parse(&[format!("scheme.{key}={value}")]).unwrap_err();
             assert_eq!(e.key, format!("scheme.{key}"), "{e}");
             assert!(e.message.contains("paper"), "{e}");
@@ -591,6 +569,15 @@ mod tests {
             ])
         };
         assert!(paper("scheme.alpha=0.5").is_ok());
+        // and refuses the Riemann scheme's, and its density
+        for (key, value) in [
+            ("limiter", "minmod"),
+            ("shock_slope", "1"),
+            ("density", "gas_number"),
+        ] {
+            let e = paper(&format!("scheme.{key}={value}")).unwrap_err();
+            assert_eq!(e.key, format!("scheme.{key}"), "{e}");
+        }
     }
 
     #[test]
@@ -602,31 +589,6 @@ mod tests {
                 .parse(&[format!("particles.perturbation={bad}")])
                 .unwrap_err();
             assert_eq!(e.key, "particles.perturbation", "{e}");
-        }
-    }
-
-    #[test]
-    fn gas_number_density_needs_its_partner_forms() {
-        // on the paper's scheme (the Riemann scheme has no such forms)
-        let s = CaseSource::resolve("chamber-air").unwrap();
-        let with = |drop: &str| {
-            let o: Vec<String> = [
-                "scheme.kind=paper",
-                "scheme.density=gas_number",
-                "scheme.continuity=mixed",
-                "scheme.momentum=mixed",
-                "scheme.energy=own_pressure",
-            ]
-            .iter()
-            .filter(|x| drop.is_empty() || !x.starts_with(drop))
-            .map(|x| x.to_string())
-            .collect();
-            s.parse(&o)
-        };
-        assert!(with("").is_ok());
-        for key in ["scheme.momentum", "scheme.continuity", "scheme.energy"] {
-            let e = with(key).unwrap_err();
-            assert_eq!(e.key, key, "{e}");
         }
     }
 

@@ -109,18 +109,6 @@ impl FaceKind {
             FaceKind::Wall => Crossing::Stop,
         }
     }
-
-    /// Extra distance (m) that new particles keep from the face beyond their own spacing:
-    /// `wall_margin` from a repelling face (so that they do not start inside its
-    /// repulsion), 0 from the others ([`crate::engine::refine::split`]).
-    #[inline]
-    pub fn keep_clear(self, wall_margin: f64) -> f64 {
-        if self.repels() {
-            wall_margin
-        } else {
-            0.0
-        }
-    }
 }
 
 /// A mirror plane `x[axis] = pos`; `upper` is true for the max face (fluid below it).
@@ -563,8 +551,6 @@ mod tests {
                 (true, true, Crossing::Stop),
             ]
         );
-        assert_eq!(Wall.keep_clear(0.5), 0.5);
-        assert_eq!(Symmetry.keep_clear(0.5), 0.0);
     }
 
     /// The wall repulsion on one particle at half its range from a lower wall, moving

@@ -29,7 +29,6 @@ pub struct SimState<const D: usize> {
     pub wall: WallRepulsion,
     pub wall_work: f64,
     pub dt_first: f64,
-    pub n_initial: usize,
     pub evaluated: bool,
 }
 
@@ -66,7 +65,6 @@ impl<const D: usize> Simulation<D> {
             wall: self.wall.clone(),
             wall_work: self.wall_work,
             dt_first: self.dt_first,
-            n_initial: self.n_initial,
             evaluated: self.evaluated,
         }
     }
@@ -126,7 +124,6 @@ impl<const D: usize> Simulation<D> {
         self.wall = s.wall;
         self.wall_work = s.wall_work;
         self.dt_first = s.dt_first;
-        self.n_initial = s.n_initial;
         self.evaluated = s.evaluated;
         Ok(())
     }

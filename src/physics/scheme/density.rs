@@ -1,11 +1,11 @@
 //! The density estimators that are kernel sums over the positions (the continuity density
-//! is a rate of [`super::rates`]): the same-material summation density, eq. (9), the number
-//! density, the hybrid targets and the Shepard re-initialisation. Which of them runs when
-//! is decided by [`super::DensityPlan`].
+//! is a rate of the pair loops): the same-material summation density, eq. (9), the number
+//! density and the Riemann scheme's floor. Which of them runs when is decided by
+//! [`DensityPlan`].
 
+use super::pair_w;
 #[cfg(doc)]
-use super::SchemeParams;
-use super::{pair_w, DensityMode, PairKernel};
+use super::{DensityMode, SchemeParams};
 use crate::engine::neighbors::NeighbourList;
 use crate::engine::particles::Particles;
 use crate::physics::kernel;
@@ -14,11 +14,7 @@ use rayon::prelude::*;
 /// Summation density over neighbours of the same material, eq. (9) with `f = rho`,
 /// self term included: `rho_i = sum_j m_j (W(r_ij, h_i) + W(r_ij, h_j))/2`. Writes real
 /// particles only.
-pub fn summation_density<const D: usize>(
-    p: &mut Particles<D>,
-    nl: &NeighbourList,
-    mode: PairKernel,
-) {
+pub fn summation_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList) {
     let n = p.n_real;
     let pr: &Particles<D> = p;
     let rho: Vec<f64> = (0..n)
@@ -28,42 +24,31 @@ pub fn summation_density<const D: usize>(
             if !nl.listed(i) {
                 return pr.rho[i];
             }
-            let (num, _) = same_material_sums(pr, nl, i, mode);
-            num
+            same_material_sum(pr, nl, i)
         })
         .collect();
     p.rho[..n].copy_from_slice(&rho);
 }
 
-/// `(sum_j m_j W_ij, sum_j (m_j/rho_j) W_ij)` over particle `i` itself and its neighbours
-/// of the same material, with the pair kernel of `mode`.
+/// `sum_j m_j W_ij` over particle `i` itself and its neighbours of the same material.
 #[inline]
-fn same_material_sums<const D: usize>(
-    p: &Particles<D>,
-    nl: &NeighbourList,
-    i: usize,
-    mode: PairKernel,
-) -> (f64, f64) {
+fn same_material_sum<const D: usize>(p: &Particles<D>, nl: &NeighbourList, i: usize) -> f64 {
     let (xi, hi, mi) = (p.x[i], p.h[i], p.mat[i]);
-    let w0 = kernel::w::<D>(0.0, hi);
-    let mut num = p.m[i] * w0;
-    let mut den = p.m[i] / p.rho[i] * w0;
+    let mut num = p.m[i] * kernel::w::<D>(0.0, hi);
     for &j in nl.of(i) {
         let j = j as usize;
         if p.mat[j] == mi {
             let r = crate::vector::norm2(&crate::vector::sub(&xi, &p.x[j])).sqrt();
-            let w = pair_w::<D>(r, hi, p.h[j], mode);
-            num += p.m[j] * w;
-            den += p.m[j] / p.rho[j] * w;
+            num += p.m[j] * pair_w::<D>(r, hi, p.h[j]);
         }
     }
-    (num, den)
+    num
 }
 
 /// Number density, `rho_i = m_i sum_j W_ij` over particle `i` itself and all its
 /// neighbours (every material, ghosts included) with the symmetrised kernel (see
-/// [`DensityMode::Number`]). Writes real particles only.
-pub fn number_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList, mode: PairKernel) {
+/// [`DensityMode::GasNumber`]). Writes real particles only.
+pub fn number_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList) {
     let n = p.n_real;
     let pr: &Particles<D> = p;
     let rho: Vec<f64> = (0..n)
@@ -71,7 +56,7 @@ pub fn number_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourList, 
         .with_min_len(128)
         .map(|i| {
             if nl.listed(i) {
-                number_density_of(pr, nl, i, mode)
+                number_density_of(pr, nl, i)
             } else {
                 pr.rho[i]
             }
@@ -86,69 +71,15 @@ pub(super) fn number_density_of<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     i: usize,
-    mode: PairKernel,
 ) -> f64 {
     let (xi, hi) = (p.x[i], p.h[i]);
     let mut sum = kernel::w::<D>(0.0, hi);
     for &j in nl.of(i) {
         let j = j as usize;
         let r = crate::vector::norm2(&crate::vector::sub(&xi, &p.x[j])).sqrt();
-        sum += pair_w::<D>(r, hi, p.h[j], mode);
+        sum += pair_w::<D>(r, hi, p.h[j]);
     }
     p.m[i] * sum
-}
-
-/// The kernel-sum density of a [`DensityMode::is_summation`] mode (no-op for the others:
-/// the hybrid density goes through [`hybrid_targets`] and [`apply_hybrid`]).
-pub fn sum_density<const D: usize>(
-    mode: DensityMode,
-    p: &mut Particles<D>,
-    nl: &NeighbourList,
-    pair: PairKernel,
-) {
-    match mode {
-        DensityMode::Summation => summation_density(p, nl, pair),
-        DensityMode::Number => number_density(p, nl, pair),
-        DensityMode::Continuity | DensityMode::Hybrid | DensityMode::GasNumber => {}
-    }
-}
-
-/// [`DensityMode::Hybrid`]: for every real particle, its same-material summation density
-/// and whether it is to take it outright (all of its neighbours are of its own material).
-/// A material with a finite `liquid_cap[mat]` (kg/m^3) only gets the floor, and never above
-/// the cap (its reference density, where the liquid's pressure is about zero). A material
-/// marked in `number[mat]` takes its number density outright ([`DensityMode::GasNumber`]).
-/// In quasi-1D geometry (`geo`, the factors `g` of the planar density `g rho`) each sum is
-/// the planar one divided by `g`.
-pub fn hybrid_targets<const D: usize>(
-    p: &Particles<D>,
-    nl: &NeighbourList,
-    liquid_cap: &[f64],
-    number: &[bool],
-    mode: PairKernel,
-    geo: Option<&[f64]>,
-) -> Vec<(f64, bool)> {
-    (0..p.n_real)
-        .into_par_iter()
-        .with_min_len(128)
-        .map(|i| {
-            if !nl.listed(i) {
-                // not evaluated in this step: no target, the density is kept
-                return (f64::NAN, false);
-            }
-            let mi = p.mat[i];
-            let g = geo.map_or(1.0, |g| g[i]);
-            if number.get(mi as usize).copied().unwrap_or(false) {
-                return (number_density_of(p, nl, i, mode) / g, true);
-            }
-            let cap = liquid_cap.get(mi as usize).copied().unwrap_or(f64::NAN);
-            if cap.is_finite() {
-                return ((same_material_sums(p, nl, i, mode).0 / g).min(cap), false);
-            }
-            let sum = same_material_sums(p, nl, i, mode).0 / g;
-            (sum, nl.of(i).iter().all(|&j| p.mat[j as usize] == mi))
-        })
-        .collect()
 }
 
 /// A gas particle of the Riemann scheme takes its number density (with `density =
@@ -196,7 +127,7 @@ fn mass_matched<const D: usize>(
 /// The floor of [`DensityPlan::Floor`] for every real particle: where all of its
 /// neighbours are of its own material, its summation density (eq. (9) over them; in
 /// quasi-1D geometry the planar sum divided by the factor `g`), capped at `cap[material]`;
-/// at a material interface none (0). Returned as `(floor, false)` for [`apply_hybrid`]
+/// at a material interface none (0). Returned as `(floor, false)` for [`apply_floor`]
 /// (a floor only). At an interface the summation misjudges the density (the kernel sees
 /// part of the particle's material only, and `h`, set by the neighbour count over every
 /// material, can be far below the particle's own spacing, so that the self term inflates
@@ -212,7 +143,6 @@ pub fn floor_targets<const D: usize>(
     nl: &NeighbourList,
     cap: &[f64],
     number: &[bool],
-    mode: PairKernel,
     geo: Option<&[f64]>,
 ) -> Vec<(f64, bool)> {
     (0..p.n_real)
@@ -226,22 +156,22 @@ pub fn floor_targets<const D: usize>(
             let mi = p.mat[i];
             let gas = number.get(mi as usize).copied().unwrap_or(false);
             if gas && mass_matched(p, nl, i, number) {
-                return (number_density_of(p, nl, i, mode) / g, true);
+                return (number_density_of(p, nl, i) / g, true);
             }
             if !gas && nl.of(i).iter().any(|&j| p.mat[j as usize] != mi) {
                 return (0.0, false);
             }
-            let sum = same_material_sums(p, nl, i, mode).0 / g;
+            let sum = same_material_sum(p, nl, i) / g;
             let c = cap.get(mi as usize).copied().unwrap_or(f64::INFINITY);
             (sum.min(c), false)
         })
         .collect()
 }
 
-/// Applies [`hybrid_targets`]: the summation density in the interior, at least the
-/// summation density at interfaces (a NaN target, a particle not evaluated in this step,
-/// changes nothing). Returns how many densities were changed.
-pub fn apply_hybrid(rho: &mut [f64], targets: &[(f64, bool)]) -> usize {
+/// Applies the targets of [`floor_targets`]: a density taken outright where the target
+/// says so, else at least the floor (a zero or NaN floor changes nothing). Returns how
+/// many densities were changed.
+pub fn apply_floor(rho: &mut [f64], targets: &[(f64, bool)]) -> usize {
     let mut count = 0;
     for (r, &(sum, interior)) in rho.iter_mut().zip(targets) {
         if interior || sum > *r {
@@ -270,14 +200,14 @@ impl DensityMaterials<'_> {
     }
 
     /// The cap of each material's density floor: its reference density for a liquid or a
-    /// solid (infinite when unknown), `gas_cap` for a gas.
-    fn caps(&self, gas_cap: f64) -> Vec<f64> {
+    /// solid (infinite when unknown), none for a gas.
+    fn caps(&self) -> Vec<f64> {
         self.gas
             .iter()
             .zip(self.rho0)
             .map(|(&g, r)| {
                 if g {
-                    gas_cap
+                    f64::INFINITY
                 } else {
                     r.unwrap_or(f64::INFINITY)
                 }
@@ -290,15 +220,10 @@ impl DensityMaterials<'_> {
 pub enum DensityPlan {
     /// Integrated by the continuity equation, eq. (17a), only.
     Continuity,
-    /// A kernel sum over the positions ([`sum_density`] of this
-    /// [`DensityMode::is_summation`] mode), not integrated in time: it is computed at every
-    /// evaluation (also within the density-based smoothing-length iteration) and the
-    /// closing kick keeps it.
-    Sum(DensityMode),
-    /// Integrated by continuity, bounded at every evaluation by the summation targets of
-    /// [`hybrid_targets`] and again after the closing kick ([`DensityMode::Hybrid`]; with
-    /// `gas_number` the gases take their number density, [`DensityMode::GasNumber`]).
-    Hybrid { gas_number: bool },
+    /// The same-material summation density, eq. (9) ([`summation_density`]), not
+    /// integrated in time: it is computed at every evaluation (also within the
+    /// density-based smoothing-length iteration) and the closing kick keeps it.
+    Sum,
     /// The Riemann scheme's density: the continuity density, never below the summation
     /// density over the particle's own material where all of its neighbours are of that
     /// material (`floor_targets`; for a liquid capped at its reference density). The
@@ -316,33 +241,32 @@ impl DensityPlan {
     /// sum, which `evaluate` has just computed at the new positions and must not be
     /// overwritten).
     pub fn integrated(self) -> bool {
-        !matches!(self, DensityPlan::Sum(_))
+        !self.is_sum()
     }
 
     /// Whether the density is a kernel sum of the positions (the density-based smoothing
     /// length then iterates `rho(h) -> h(rho)`).
     pub fn is_sum(self) -> bool {
-        matches!(self, DensityPlan::Sum(_))
+        matches!(self, DensityPlan::Sum)
     }
 
-    /// Whether the closing kick is followed by the hybrid bound ([`apply_hybrid`] with the
-    /// targets of the evaluation), so that it does not undo it.
+    /// Whether the closing kick is followed by the floor ([`apply_floor`] with the targets
+    /// of the evaluation), so that it does not undo it.
     pub fn bounds_after_kick(self) -> bool {
-        matches!(self, DensityPlan::Hybrid { .. } | DensityPlan::Floor { .. })
+        matches!(self, DensityPlan::Floor { .. })
     }
 
     /// The kernel-sum density of this plan at the current positions (real particles; the
-    /// neighbour lists built). The hybrid targets are written into `targets`; a material
+    /// neighbour lists built). The floor's targets are written into `targets`; a material
     /// is a gas where `mats.gas[mat]`, and a liquid or solid gets its reference density
     /// `mats.rho0[mat]` (infinite when unknown) as the cap of its floor; `geo` holds the
     /// quasi-1D factors `g` (planar density `g rho`) where the geometry is not planar.
     /// Returns `None` when the plan computes no density here (the state is unchanged), else
-    /// how many densities the hybrid bound or the floor changed (0 for the other plans).
+    /// how many densities the floor changed (0 for the summation).
     pub fn apply<const D: usize>(
         self,
         p: &mut Particles<D>,
         nl: &NeighbourList,
-        pair: PairKernel,
         mats: DensityMaterials,
         targets: &mut Vec<(f64, bool)>,
         geo: Option<&[f64]>,
@@ -351,18 +275,12 @@ impl DensityPlan {
             DensityPlan::Continuity => None,
             DensityPlan::Floor { gas_number } => {
                 let number = mats.number(gas_number);
-                *targets = floor_targets(p, nl, &mats.caps(f64::INFINITY), &number, pair, geo);
+                *targets = floor_targets(p, nl, &mats.caps(), &number, geo);
                 let n = p.n_real;
-                Some(apply_hybrid(&mut p.rho[..n], targets))
+                Some(apply_floor(&mut p.rho[..n], targets))
             }
-            DensityPlan::Hybrid { gas_number } => {
-                let number = mats.number(gas_number);
-                *targets = hybrid_targets(p, nl, &mats.caps(f64::NAN), &number, pair, geo);
-                let n = p.n_real;
-                Some(apply_hybrid(&mut p.rho[..n], targets))
-            }
-            DensityPlan::Sum(mode) => {
-                sum_density(mode, p, nl, pair);
+            DensityPlan::Sum => {
+                summation_density(p, nl);
                 Some(0)
             }
         }
@@ -420,7 +338,7 @@ mod tests {
         nl.rebuild(&Grid::build(&p.x, 2.0 * h), &p.x, &p.h, p.n_real);
         let number = [true, true, false];
         let cap = [f64::INFINITY, f64::INFINITY, 1000.0];
-        let targets = floor_targets(&p, &nl, &cap, &number, PairKernel::Mean, None);
+        let targets = floor_targets(&p, &nl, &cap, &number, None);
         let (mut outright, mut kept) = (0, 0);
         for i in 0..p.n_real {
             let near: Vec<usize> = (0..p.n_real)

@@ -1,8 +1,9 @@
 //! The SPH scheme as one unit: its options, their consistency check, the density
-//! estimators and the pair terms. The standard scheme is the paper's: the pair terms of
-//! eq. (17) with Monaghan's artificial viscosity, eqs. (14)-(16), gathered per particle
-//! (each particle sums over its own neighbours, so the result is the same whatever the
-//! number of threads).
+//! estimators and the pair terms. Two schemes: the default Riemann scheme (`riemann.rs`,
+//! docs/multimaterial.md section 7) and the paper's, the pair terms of eq. (17) with
+//! Monaghan's artificial viscosity, eqs. (14)-(16), gathered per particle (each particle
+//! sums over its own neighbours, so the result is the same whatever the number of
+//! threads).
 //!
 //! | file          | what                                                                 |
 //! |---------------|----------------------------------------------------------------------|
@@ -10,7 +11,8 @@
 //! | `options.rs`  | the option enums with the equations they select, the pair kernel     |
 //! | `geometry.rs` | quasi-1D geometry and its factors ([`Geometry`], [`GeoFactors`])     |
 //! | `density.rs`  | the kernel-sum density estimators and the [`DensityPlan`]            |
-//! | `rates.rs`    | the pair loop: viscosity, pressure terms, energy, continuity rate    |
+//! | `rates.rs`    | the paper's pair loop: viscosity, pressure terms, energy, continuity rate |
+//! | `riemann.rs`  | the Riemann scheme: interface states, reconstruction, its pair loop  |
 //!
 //! # The interface
 //!
@@ -24,12 +26,10 @@
 //!
 //! # Adding a scheme
 //!
-//! A new scheme (e.g. a Riemann-type multi-material scheme) is one new file, say
-//! `riemann.rs`, with a `compute_rates` of the same signature as [`rates::compute_rates`]
-//! (and, if it has its own density estimate, its kernel sums), declared here with
-//! `mod riemann;`, and one registration: an option selecting it (a variant of an enum in
-//! `options.rs`, read with `#[serde(default)]` so that existing case files keep their
-//! meaning) and its arm in [`SchemeParams::rates`] (and, if needed, in
+//! A new scheme is one new file, say `hllc.rs`, with a `compute_rates` of the same
+//! signature as [`riemann::compute_rates`] (and, if it has its own density estimate, its
+//! kernel sums), declared here with `mod hllc;`, and one registration: a variant of
+//! [`SchemeKind`] in `options.rs` and its arm in [`SchemeParams::rates`] (and, if needed, in
 //! [`SchemeParams::density_plan`] and [`SchemeParams::check`]). The engine does not change.
 
 mod density;
@@ -42,15 +42,9 @@ mod tests;
 
 /// The burn model is the detonation's ([`crate::physics::detonation`]); a scheme option.
 pub use crate::physics::detonation::UnburntModel;
-pub use density::{
-    apply_hybrid, hybrid_targets, number_density, sum_density, summation_density, DensityMaterials,
-    DensityPlan,
-};
+pub use density::{apply_floor, number_density, summation_density, DensityMaterials, DensityPlan};
 pub use geometry::{GeoFactors, Geometry};
-pub use options::{
-    pair_grad, pair_w, ContinuityForm, DensityMode, EnergyForm, Limiter, MomentumForm, PairKernel,
-    SchemeKind,
-};
+pub use options::{pair_grad, pair_w, DensityMode, Limiter, SchemeKind};
 pub use rates::{artificial_viscosity, compute_rates, Rates};
 
 use crate::engine::neighbors::NeighbourList;
@@ -78,22 +72,8 @@ pub struct SchemeParams {
     /// scheme.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub density: Option<DensityMode>,
-    pub continuity: ContinuityForm,
-    pub momentum: MomentumForm,
-    pub energy: EnergyForm,
     /// Model of unreacted explosive ahead of the detonation front.
     pub unburnt: UnburntModel,
-    /// How the kernel of a pair is symmetrised.
-    pub pair_kernel: PairKernel,
-    /// `alpha_u` of the artificial thermal conductivity between particles of the same
-    /// material (Price 2008, J. Comput. Phys. 227, eq. 28; 0 = none, the paper's scheme):
-    /// `De_i/Dt += sum_j m_j alpha_u v_sig (e_i - e_j)/rho_ij  (x_ij/r) . grad_i W_ij` with
-    /// `v_sig = sqrt(|p_i - p_j|/rho_ij)`, `rho_ij` the mean density. It conserves the total
-    /// energy pair by pair and lets a shock-heated gas particle share its excess internal
-    /// energy with its neighbours until their pressures agree: with a summation density a
-    /// hot particle cannot take the larger volume its entropy calls for, and stays a
-    /// pressure spike (a "pressure blip" at a contact).
-    pub conductivity: f64,
     /// Bit `k` set: material `k` is a gas (set by the simulation from its materials; used
     /// by [`DensityMode::GasNumber`]).
     #[serde(skip)]
@@ -110,101 +90,78 @@ pub struct SchemeError {
 
 impl SchemeParams {
     /// The consistency check of the options, run when a case is read: the viscosity
-    /// coefficients, what quasi-1D geometry supports, and the partners that the gas number
-    /// density needs.
+    /// coefficients, which options belong to which scheme, and what quasi-1D geometry
+    /// supports.
     pub fn check(&self, geometry: Geometry) -> Result<(), SchemeError> {
         let err = |key: &'static str, message: String| Err(SchemeError { key, message });
         if !(self.alpha >= 0.0 && self.beta >= 0.0 && self.eta > 0.0) {
             return err("scheme", "expected alpha >= 0, beta >= 0, eta > 0".into());
         }
-        if !(self.conductivity >= 0.0 && self.conductivity.is_finite()) {
-            return err(
-                "scheme.conductivity",
-                format!("expected a coefficient >= 0, got {}", self.conductivity),
-            );
-        }
         if !(self.shock_slope >= 0.0 && self.shock_slope.is_finite()) {
             return err("scheme.shock_slope", "expected a finite number >= 0".into());
         }
-        if self.kind == SchemeKind::Riemann {
-            // the options of the paper's scheme alone: set with the Riemann scheme they
-            // would be ignored, so they are refused
-            let d = SchemeParams::default();
-            for (key, unchanged) in [
-                ("scheme.continuity", self.continuity == d.continuity),
-                ("scheme.momentum", self.momentum == d.momentum),
-                ("scheme.energy", self.energy == d.energy),
-                ("scheme.alpha", self.alpha == d.alpha),
-                ("scheme.beta", self.beta == d.beta),
-                ("scheme.eta", self.eta == d.eta),
-                ("scheme.conductivity", self.conductivity == d.conductivity),
-            ] {
-                if !unchanged {
+        let d = SchemeParams::default();
+        match self.kind {
+            SchemeKind::Riemann => {
+                // the options of the paper's scheme alone: set with the Riemann scheme they
+                // would be ignored, so they are refused
+                for (key, unchanged) in [
+                    ("scheme.alpha", self.alpha == d.alpha),
+                    ("scheme.beta", self.beta == d.beta),
+                    ("scheme.eta", self.eta == d.eta),
+                ] {
+                    if !unchanged {
+                        return err(
+                            key,
+                            format!(
+                                "{key} belongs to the paper's scheme (kind = \"paper\"); the \
+                                 Riemann scheme takes limiter, shock_slope, density and unburnt"
+                            ),
+                        );
+                    }
+                }
+                if self.density() == DensityMode::Summation {
                     return err(
-                        key,
-                        format!(
-                            "{key} belongs to the paper's scheme (kind = \"paper\"); the \
-                             Riemann scheme takes limiter, shock_slope, density, \
-                             pair_kernel and unburnt"
-                        ),
+                        "scheme.density",
+                        "kind = \"riemann\" takes density = \"gas_number\" (the default: the \
+                         number density among gas particles of alike mass) or \"continuity\" \
+                         (integrated, with the summation floor)"
+                            .into(),
+                    );
+                }
+            }
+            SchemeKind::Paper => {
+                for (key, unchanged) in [
+                    ("scheme.limiter", self.limiter == d.limiter),
+                    ("scheme.shock_slope", self.shock_slope == d.shock_slope),
+                ] {
+                    if !unchanged {
+                        return err(
+                            key,
+                            format!(
+                                "{key} belongs to the Riemann scheme (kind = \"riemann\"); the \
+                                 paper's scheme takes alpha, beta, eta, density and unburnt"
+                            ),
+                        );
+                    }
+                }
+                if self.density() == DensityMode::GasNumber {
+                    return err(
+                        "scheme.density",
+                        "kind = \"paper\" takes density = \"continuity\" (eq. 17a, the \
+                         default) or \"summation\" (eq. 9 over the particle's own material)"
+                            .into(),
                     );
                 }
             }
         }
-        if self.kind == SchemeKind::Riemann
-            && !matches!(
-                self.density(),
-                DensityMode::Continuity | DensityMode::GasNumber
-            )
-        {
+        if geometry != Geometry::Planar && self.density() == DensityMode::Summation {
             return err(
                 "scheme.density",
-                "kind = \"riemann\" takes density = \"continuity\" (integrated, with the \
-                 summation floor) or \"gas_number\" (the number density among gas particles of alike mass)"
+                "quasi-1D geometry needs an integrated density (\"continuity\"; the Riemann \
+                 scheme also takes \"gas_number\")"
                     .into(),
             );
-        }
-        if geometry != Geometry::Planar {
-            let riemann_number =
-                self.kind == SchemeKind::Riemann && self.density() == DensityMode::GasNumber;
-            if self.density() != DensityMode::Continuity && !riemann_number {
-                return err(
-                    "scheme.density",
-                    "quasi-1D geometry needs the continuity density (the Riemann scheme also takes \"gas_number\")".into(),
-                );
-            }
-            if self.momentum == MomentumForm::Volume {
-                return err(
-                    "scheme.momentum",
-                    "quasi-1D geometry supports momentum = \"paper\" or \"symmetric\"".into(),
-                );
-            }
-        }
-        if self.density() == DensityMode::GasNumber && self.kind == SchemeKind::Paper {
-            for (key, ok, want) in [
-                (
-                    "scheme.momentum",
-                    self.momentum == MomentumForm::Mixed,
-                    "mixed",
-                ),
-                (
-                    "scheme.continuity",
-                    self.continuity == ContinuityForm::Mixed,
-                    "mixed",
-                ),
-                (
-                    "scheme.energy",
-                    self.energy == EnergyForm::OwnPressure,
-                    "own_pressure",
-                ),
-            ] {
-                if !ok {
-                    return err(
-                        key,
-                        format!("density = \"gas_number\" needs {key} = \"{want}\" (its thermodynamic partner)"),
-                    );
-                }
-            }
         }
         Ok(())
     }
@@ -226,12 +183,7 @@ impl Default for SchemeParams {
             beta: 1.0,
             eta: 0.1,
             density: None,
-            continuity: ContinuityForm::Paper,
-            momentum: MomentumForm::Paper,
-            energy: EnergyForm::Paper,
             unburnt: UnburntModel::Ramp,
-            pair_kernel: PairKernel::Mean,
-            conductivity: 0.0,
             gas_mask: 0,
         }
     }
@@ -251,16 +203,12 @@ impl SchemeParams {
     /// How the density is updated at an evaluation and in the closing kick that follows
     /// it: the one place that reads [`SchemeParams::density`] for the time loop.
     pub fn density_plan(&self) -> DensityPlan {
-        if self.kind == SchemeKind::Riemann {
-            return DensityPlan::Floor {
-                gas_number: self.density() == DensityMode::GasNumber,
-            };
-        }
-        match self.density() {
-            DensityMode::Summation | DensityMode::Number => DensityPlan::Sum(self.density()),
-            DensityMode::Hybrid => DensityPlan::Hybrid { gas_number: false },
-            DensityMode::GasNumber => DensityPlan::Hybrid { gas_number: true },
-            DensityMode::Continuity => DensityPlan::Continuity,
+        match (self.kind, self.density()) {
+            (SchemeKind::Riemann, d) => DensityPlan::Floor {
+                gas_number: d == DensityMode::GasNumber,
+            },
+            (SchemeKind::Paper, DensityMode::Summation) => DensityPlan::Sum,
+            (SchemeKind::Paper, _) => DensityPlan::Continuity,
         }
     }
 

@@ -1,12 +1,10 @@
 //! The pair loop of the standard scheme: eq. (17) with Monaghan's artificial viscosity,
 //! eqs. (14)-(16), gathered per particle (each particle sums over its own neighbours, so
-//! the result is the same whatever the number of threads). The continuity rate, the
-//! pressure terms of the momentum and energy equations, the thermal conductivity and the
-//! quasi-1D geometric source terms are all computed here, pair by pair.
+//! the result is the same whatever the number of threads). The continuity rate (17a), the
+//! pressure terms of the momentum and energy equations (17b, 17c) and the quasi-1D
+//! geometric source terms are all computed here, pair by pair.
 
-use super::{
-    ContinuityForm, DensityMode, EnergyForm, GeoFactors, MomentumForm, PairKernel, SchemeParams,
-};
+use super::{GeoFactors, SchemeParams};
 use crate::engine::neighbors::NeighbourList;
 use crate::engine::particles::Particles;
 use crate::vector::{dot, Vector};
@@ -72,27 +70,12 @@ pub fn artificial_viscosity(
     )
 }
 
-/// Per-particle quantity reused by every pair: `p_i / rho_i^2` (paper form) or `p_i`.
+/// Per-particle quantity reused by every pair: `p_i / rho_i^2` of eq. (17b), with the
+/// planar density `g rho` in quasi-1D geometry.
 #[inline(always)]
-fn pressure_term<const D: usize>(
-    p: &Particles<D>,
-    prm: &SchemeParams,
-    geo: Option<&GeoFactors>,
-    i: usize,
-) -> f64 {
-    match (prm.momentum, geo) {
-        (MomentumForm::Paper | MomentumForm::Mixed, None) => p.p[i] / (p.rho[i] * p.rho[i]),
-        (MomentumForm::Paper | MomentumForm::Mixed, Some(g)) => {
-            let r = p.rho[i] * g.g[i];
-            p.p[i] / (r * r)
-        }
-        (MomentumForm::Symmetric, _) => p.p[i],
-        // p V^2 = p m^2 / rho^2 (no quasi-1D geometry: rejected by the case checks)
-        (MomentumForm::Volume, _) => {
-            let v = p.m[i] / p.rho[i];
-            p.p[i] * v * v
-        }
-    }
+fn pressure_term<const D: usize>(p: &Particles<D>, geo: Option<&GeoFactors>, i: usize) -> f64 {
+    let r = p.rho[i] * geo.map_or(1.0, |g| g.g[i]);
+    p.p[i] / (r * r)
 }
 
 /// Fields of one particle's record in the packed array that the pair loop reads (one
@@ -120,7 +103,6 @@ pub(super) fn grad_pair<const D: usize>(
     inv_r: f64,
     (hi, ihi): (f64, f64),
     (hj, ihj): (f64, f64),
-    mode: PairKernel,
 ) -> f64 {
     #[inline(always)]
     fn one<const D: usize>(r: f64, inv_r: f64, h: f64, ih: f64) -> f64 {
@@ -137,24 +119,53 @@ pub(super) fn grad_pair<const D: usize>(
         };
         crate::physics::kernel::sigma(D) * ihd * ih2 * g
     }
-    match mode {
-        PairKernel::Mean => 0.5 * (one::<D>(r, inv_r, hi, ihi) + one::<D>(r, inv_r, hj, ihj)),
-        PairKernel::MaxH => {
-            // a select, not a branch: which of the two is larger is close to random
-            let (h, ih) = if hi >= hj { (hi, ihi) } else { (hj, ihj) };
-            one::<D>(r, inv_r, h, ih)
-        }
+    0.5 * (one::<D>(r, inv_r, hi, ihi) + one::<D>(r, inv_r, hj, ihj))
+}
+
+/// [`grad_pair`] with the Thomas & Couchman (1992, MNRAS 257) core: inside `r < 2h/3`
+/// the kernel's radial derivative is held at its extreme value, `dW/dr = dW/dr(2h/3)`,
+/// instead of falling to zero at `r = 0`, so that two particles of a pair pressed closer
+/// than `2h/3` still push each other apart (the pressure force of a pair never vanishes).
+#[inline(always)]
+pub(super) fn grad_pair_core<const D: usize>(
+    r: f64,
+    inv_r: f64,
+    (hi, ihi): (f64, f64),
+    (hj, ihj): (f64, f64),
+) -> f64 {
+    #[inline(always)]
+    fn one<const D: usize>(r: f64, inv_r: f64, h: f64, ih: f64) -> f64 {
+        let s = r * ih;
+        let t = (2.0 - s).max(0.0);
+        let outer = -0.5 * t * t * (inv_r * h);
+        let inner = -2.0 + 1.5 * s;
+        let core = -(2.0 / 3.0) * (inv_r * h);
+        let g = if s < 1.0 {
+            if s < 2.0 / 3.0 {
+                core
+            } else {
+                inner
+            }
+        } else {
+            outer
+        };
+        let ih2 = ih * ih;
+        let ihd = match D {
+            1 => ih,
+            2 => ih2,
+            _ => ih2 * ih,
+        };
+        crate::physics::kernel::sigma(D) * ihd * ih2 * g
     }
+    if !(r > 0.0) {
+        return 0.0;
+    }
+    0.5 * (one::<D>(r, inv_r, hi, ihi) + one::<D>(r, inv_r, hj, ihj))
 }
 
 /// Packs every particle's record into `out` (see [`stride`]): `rho` is the planar density
 /// (times `g` in quasi-1D geometry), `pt` the [`pressure_term`].
-fn pack<const D: usize>(
-    p: &Particles<D>,
-    prm: &SchemeParams,
-    geo: Option<&GeoFactors>,
-    out: &mut Vec<f64>,
-) {
+fn pack<const D: usize>(p: &Particles<D>, geo: Option<&GeoFactors>, out: &mut Vec<f64>) {
     let s = stride(D);
     out.clear();
     out.resize(p.len() * s, 0.0);
@@ -170,7 +181,7 @@ fn pack<const D: usize>(
             f[RHO] = p.rho[i] * geo.map_or(1.0, |g| g.g[i]);
             f[M] = p.m[i];
             f[C] = p.c[i];
-            f[PT] = pressure_term(p, prm, geo, i);
+            f[PT] = pressure_term(p, geo, i);
             f[VOL] = p.m[i] / f[RHO];
         });
 }
@@ -185,7 +196,7 @@ pub fn compute_rates<const D: usize>(
     scratch: &mut Vec<f64>,
     out: &mut Vec<Rates<D>>,
 ) {
-    pack(p, prm, geo, scratch);
+    pack(p, geo, scratch);
     let pd: &[f64] = scratch;
     out.resize(p.n_real, Rates::default());
     out.par_iter_mut()
@@ -222,11 +233,6 @@ fn rates_of<const D: usize>(
     let mut acc = Rates::<D>::default();
     let mut sum_vol = 0.0; // sum_j (m_j/rho_j) v_ij . grad W
     let mut sum_mass = 0.0; // sum_j m_j v_ij . grad W
-    let mut sum_num = 0.0; // sum_j v_ij . grad W
-    let mut sum_mixed = 0.0; // mass form within the material, volume form across
-    let mati = p.mat[i];
-    let gas_number = prm.density() == DensityMode::GasNumber;
-    let number_i = gas_number && prm.is_gas(mati);
     let mut de = 0.0;
     let mut vrel2: f64 = 0.0;
     for &j in nl.of(i) {
@@ -243,7 +249,7 @@ fn rates_of<const D: usize>(
         let h_ij = 0.5 * (hi + hj);
         let r = r2.sqrt();
         // symmetrised kernel gradient: grad_i W_ij = dx * g (see crate::engine::neighbors)
-        let g = grad_pair::<D>(r, 1.0 / r, (hi, ihi), (hj, fj[IH]), prm.pair_kernel);
+        let g = grad_pair::<D>(r, 1.0 / r, (hi, ihi), (hj, fj[IH]));
         let mut vij = [0.0; D];
         for k in 0..D {
             vij[k] = vi[k] - rj[D + k];
@@ -251,7 +257,6 @@ fn rates_of<const D: usize>(
         let vr = dot(&vij, &dx);
         let rhoj = fj[RHO];
         let mj = fj[M];
-        let ptj = fj[PT];
         // in 1D the receding pairs are contiguous along the line: the early exit is
         // predictable and cheaper than the branch-free form
         let (pi_ij, mu) = if D == 1 && vr >= 0.0 {
@@ -259,67 +264,15 @@ fn rates_of<const D: usize>(
         } else {
             artificial_viscosity(vr, r2, h_ij, 0.5 * (ci + fj[C]), 0.5 * (rhoi + rhoj), prm)
         };
-        let (press, own) = match prm.momentum {
-            MomentumForm::Paper => (pti + ptj, pti),
-            MomentumForm::Symmetric => {
-                let inv = 1.0 / (rhoi * rhoj);
-                ((pti + ptj) * inv, pti * inv)
-            }
-            MomentumForm::Volume => {
-                let inv = 1.0 / (p.m[i] * mj);
-                ((pti + ptj) * inv, pti * inv)
-            }
-            MomentumForm::Mixed if gas_number => {
-                // each particle's weight w(.) of its own density rate (DensityMode::GasNumber)
-                let same = p.mat[j] == mati;
-                let wi = if number_i {
-                    p.m[i] / mj
-                } else if same {
-                    1.0
-                } else {
-                    rhoi / rhoj
-                };
-                let wj = if prm.is_gas(p.mat[j]) {
-                    mj / p.m[i]
-                } else if same {
-                    1.0
-                } else {
-                    rhoj / rhoi
-                };
-                (pti * wi + ptj * wj, pti * wi)
-            }
-            MomentumForm::Mixed => {
-                if p.mat[j] == mati {
-                    (pti + ptj, pti)
-                } else {
-                    // (p_i + p_j)/(rho_i rho_j) from pt = p/rho^2
-                    let (a, b) = (rhoi / rhoj, rhoj / rhoi);
-                    (pti * a + ptj * b, pti * a)
-                }
-            }
-        };
-        let f = mj * (press + pi_ij) * g;
+        // eq. (17b): m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij
+        let f = mj * (pti + fj[PT] + pi_ij) * g;
         for k in 0..D {
             acc.dv[k] -= f * dx[k];
         }
+        // eq. (17c): the symmetric half-sum
+        de += 0.5 * f * vr;
         let vgw = vr * g; // v_ij . grad_i W_ij
-        de += match prm.energy {
-            EnergyForm::Paper => 0.5 * f * vr,
-            EnergyForm::OwnPressure => mj * (own + 0.5 * pi_ij) * vgw,
-        };
-        if prm.conductivity > 0.0 && p.mat[j] == mati {
-            // Price (2008) eq. (28); r g = (x_ij/r) . grad_i W_ij
-            let rho_m = 0.5 * (p.rho[i] + p.rho[j]);
-            let vsig = ((p.p[i] - p.p[j]).abs() / rho_m).sqrt();
-            de += prm.conductivity * mj * vsig * (p.e[i] - p.e[j]) / rho_m * r * g;
-        }
         sum_mass += mj * vgw;
-        sum_num += vgw;
-        sum_mixed += if p.mat[j] == mati {
-            mj * vgw
-        } else {
-            rhoi * fj[VOL] * vgw
-        };
         sum_vol += fj[VOL] * vgw;
         acc.mu_max = acc.mu_max.max(mu);
         vrel2 = vrel2.max(dot(&vij, &vij));
@@ -328,14 +281,8 @@ fn rates_of<const D: usize>(
     acc.de = de;
     acc.v_rel_max = vrel2.sqrt();
     acc.divv = -sum_vol;
-    acc.drho = match (prm.density(), prm.continuity) {
-        // the rate of the number density m_i sum_j W_ij itself (drives h and the step)
-        (DensityMode::Number, _) => p.m[i] * sum_num,
-        (DensityMode::GasNumber, _) if number_i => p.m[i] * sum_num,
-        (_, ContinuityForm::Paper) => sum_mass,
-        (_, ContinuityForm::Volume) => rhoi * sum_vol,
-        (_, ContinuityForm::Mixed) => sum_mixed,
-    };
+    // eq. (17a)
+    acc.drho = sum_mass;
     // relative rate of the planar density, for the smoothing length (eq. 21)
     acc.dln_rho_planar = acc.drho / rhoi;
     if let Some(g) = geo {
@@ -367,21 +314,44 @@ mod tests {
         }
     }
 
+    /// The Thomas-Couchman gradient: the kernel's `(1/r) dW/dr` at and beyond `r = 2h/3`
+    /// (eq. (12)), and inside it `dW/dr` held at its value at `2h/3`, `-(2/3) sigma/h^(d+1)`
+    /// (so `(1/r) dW/dr = -(2/3) sigma/(h^(d+1) r)`); 0 at `r = 0`.
+    #[test]
+    fn core_gradient_holds_the_extreme_slope_inside_two_thirds_h() {
+        let h: f64 = 0.01;
+        for k in 1..250 {
+            let r = k as f64 * 1e-4;
+            let a = grad_pair_core::<2>(r, 1.0 / r, (h, 1.0 / h), (h, 1.0 / h));
+            let want = if r < 2.0 * h / 3.0 {
+                -(2.0 / 3.0) * crate::physics::kernel::sigma(2) / (h.powi(3) * r)
+            } else {
+                crate::physics::kernel::grad_factor::<2>(r, h)
+            };
+            assert!(
+                (a - want).abs() <= 1e-12 * want.abs().max(1e-300),
+                "r = {r}: {a} vs {want}"
+            );
+        }
+        assert_eq!(
+            grad_pair_core::<3>(0.0, f64::INFINITY, (h, 1.0 / h), (h, 1.0 / h)),
+            0.0
+        );
+    }
+
     /// The branch-free gradient of the pair loop equals the reference [`super::super::pair_grad`]
     /// (eq. (12) with the branches) over both pieces of the kernel and beyond its support.
     #[test]
     fn branch_free_gradient_equals_the_kernel_gradient() {
-        for mode in [PairKernel::Mean, PairKernel::MaxH] {
-            for (hi, hj) in [(0.01, 0.01), (0.01, 0.017), (0.03, 0.012)] {
-                for k in 1..200 {
-                    let r = k as f64 * 3e-4;
-                    let a = grad_pair::<2>(r, 1.0 / r, (hi, 1.0 / hi), (hj, 1.0 / hj), mode);
-                    let b = super::super::pair_grad::<2>(r, 1.0 / hi, hi, hj, mode);
-                    assert!(
-                        (a - b).abs() <= 1e-12 * b.abs().max(1e-300),
-                        "{mode:?} r = {r}: {a} vs {b}"
-                    );
-                }
+        for (hi, hj) in [(0.01, 0.01), (0.01, 0.017), (0.03, 0.012)] {
+            for k in 1..200 {
+                let r = k as f64 * 3e-4;
+                let a = grad_pair::<2>(r, 1.0 / r, (hi, 1.0 / hi), (hj, 1.0 / hj));
+                let b = super::super::pair_grad::<2>(r, 1.0 / hi, hj);
+                assert!(
+                    (a - b).abs() <= 1e-12 * b.abs().max(1e-300),
+                    "r = {r}: {a} vs {b}"
+                );
             }
         }
     }

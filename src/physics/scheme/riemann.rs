@@ -55,7 +55,7 @@
 //! docs/multimaterial.md section 7).
 
 use super::density::number_density_of;
-use super::rates::grad_pair;
+use super::rates::grad_pair_core;
 use super::{GeoFactors, Limiter, Rates, SchemeParams};
 use crate::engine::neighbors::NeighbourList;
 use crate::engine::particles::Particles;
@@ -249,13 +249,21 @@ fn prepare<'a, const D: usize>(
             f[MAT] = p.mat[k] as f64;
             f[GAS] = if prm.is_gas(p.mat[k]) { 1.0 } else { 0.0 };
         });
-    weight_densities(p, nl, prm, number, rec);
+    weight_densities(p, nl, number, rec);
     gradients(p, nl, prm, rec, grads, geo_out);
     (rec, grads)
 }
 
 /// The geometry of a pair `i, j`: distance `r` (m), `1/r`, and the pair kernel's
-/// `(1/r) dW_ij/dr` (`grad_i W_ij = (x_i - x_j) g`), the same from both sides.
+/// `(1/r) dW_ij/dr` (`grad_i W_ij = (x_i - x_j) g`), the same from both sides, with the
+/// Thomas-Couchman core ([`grad_pair_core`]): the pair force of two particles pressed
+/// closer than `2h/3` does not fall to zero. Without it, in a 1D TNT slab detonating into
+/// air at 4 times the TNT spacing, the first air particle, driven by the products at
+/// 5 GPa, overtook the second within 0.18 us at every spacing tried (air at 2e-4, 1e-4 and
+/// 5e-5 m; also at Courant 0.1): the two came within 3 um of each other (h = 140 um),
+/// where the cubic spline's gradient vanishes, and passed. With it no particle crosses;
+/// Sod, the water-air tube, Sedov and the chamber moved by at most a few per cent
+/// (docs/multimaterial.md section 7).
 #[derive(Debug, Clone, Copy, Default)]
 struct PairGeo {
     r: f64,
@@ -265,7 +273,7 @@ struct PairGeo {
 
 /// The geometry of the pair of records `ri`, `rj`, and `x_i - x_j`.
 #[inline(always)]
-fn pair_geo<const D: usize>(ri: &[f64], rj: &[f64], prm: &SchemeParams) -> (PairGeo, [f64; D]) {
+fn pair_geo<const D: usize>(ri: &[f64], rj: &[f64]) -> (PairGeo, [f64; D]) {
     let mut dx = [0.0; D];
     let mut r2 = 0.0;
     for k in 0..D {
@@ -275,7 +283,7 @@ fn pair_geo<const D: usize>(ri: &[f64], rj: &[f64], prm: &SchemeParams) -> (Pair
     let r = r2.sqrt();
     let inv_r = 1.0 / r;
     let (fi, fj) = (&ri[2 * D..], &rj[2 * D..]);
-    let g = grad_pair::<D>(r, inv_r, (fi[H], fi[IH]), (fj[H], fj[IH]), prm.pair_kernel);
+    let g = grad_pair_core::<D>(r, inv_r, (fi[H], fi[IH]), (fj[H], fj[IH]));
     (PairGeo { r, inv_r, g }, dx)
 }
 
@@ -329,7 +337,7 @@ fn gradients<const D: usize>(
     for_each_pair(nl, n, |i, j| {
         let ri = &rec[i * s..(i + 1) * s];
         let rj = &rec[j * s..(j + 1) * s];
-        let (pg, dx) = pair_geo::<D>(ri, rj, prm);
+        let (pg, dx) = pair_geo::<D>(ri, rj);
         geo.push(pg);
         let (fi, fj) = (&ri[2 * D..], &rj[2 * D..]);
         if !limited || fj[MAT] != fi[MAT] || pg.r == 0.0 {
@@ -555,7 +563,6 @@ pub const VOLUME_BOUND: f64 = 2.0;
 fn weight_densities<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
-    prm: &SchemeParams,
     number: &[(f64, bool)],
     rec: &mut [f64],
 ) {
@@ -571,7 +578,7 @@ fn weight_densities<const D: usize>(
             f[RW] = f[RHO];
             if nl.listed(i) && !num {
                 // planar in quasi-1D geometry, as the kernel sum
-                f[RW] = f[RW].max(number_density_of(p, nl, i, prm.pair_kernel) / VOLUME_BOUND);
+                f[RW] = f[RW].max(number_density_of(p, nl, i) / VOLUME_BOUND);
             }
         });
     // fixed particles take their own density; ghosts their source's weight
@@ -1093,8 +1100,9 @@ mod tests {
                 }
                 let dx: [f64; 3] = std::array::from_fn(|k| p.x[i][k] - p.x[j][k]);
                 let r = dot(&dx, &dx).sqrt();
-                let g =
-                    super::super::pair_grad::<3>(r, 1.0 / p.h[i], p.h[i], p.h[j], prm.pair_kernel);
+                // the pair loop's kernel gradient (its core checked in rates.rs)
+                let (hi, hj) = (p.h[i], p.h[j]);
+                let g = grad_pair_core::<3>(r, 1.0 / r, (hi, 1.0 / hi), (hj, 1.0 / hj));
                 let vol = p.m[j] / p.rho[j];
                 for k in 0..3 {
                     for l in 0..3 {
@@ -1148,7 +1156,7 @@ mod tests {
                     let j = j as usize;
                     let st = stride(3);
                     let (ri, rj) = (&rec[i * st..(i + 1) * st], &rec[j * st..(j + 1) * st]);
-                    let (pg, _) = pair_geo::<3>(ri, rj, prm);
+                    let (pg, _) = pair_geo::<3>(ri, rj);
                     if let Some(t) = pair_terms::<3>(i, j, &pg, rec, grads, prm) {
                         s.add(&t, p.m[j], t.rho_j, 1.0);
                     }
