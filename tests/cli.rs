@@ -320,6 +320,57 @@ fn sweeps_refuse_repeats_caps_and_a_failed_reference() {
     assert!(!csv.contains("/ ref"), "{csv}");
 }
 
+/// `converge` refuses fewer than three values and values that do not refine the particles
+/// (before or after the runs), naming the key, with status 1; a study of three runs
+/// writes its table, figure and the runs' folders.
+#[test]
+fn converge_refuses_what_it_cannot_study_and_writes_its_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let converge = |param: &str, out: &std::path::Path| {
+        let mut c = blastsph();
+        c.args([
+            "converge",
+            "sod",
+            "--param",
+            param,
+            "--set",
+            "time.end=0.02",
+        ])
+        .arg("--out")
+        .arg(out);
+        c.output().unwrap()
+    };
+    let two = dir.path().join("two");
+    let out = converge("particles.n=100,200", &two);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("at least three values"), "{err}");
+    assert!(!two.exists());
+    // a key that does not change the particle count
+    let same = dir.path().join("same");
+    let out = converge("time.courant=0.2,0.25,0.3", &same);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("same particle count"), "{err}");
+    let ok = dir.path().join("ok");
+    let out = converge("particles.n=100,200,400", &ok);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    for f in [
+        "converge.md",
+        "converge.csv",
+        "converge.png",
+        "particles.n=400/summary.json",
+    ] {
+        assert!(ok.join(f).is_file(), "{f} missing");
+    }
+    let md = std::fs::read_to_string(ok.join("converge.md")).unwrap();
+    assert!(
+        md.contains("| L1 rho |") && md.contains("extrapolated"),
+        "{md}"
+    );
+}
+
 /// A run owns its folder: a second run into it is refused (its files untouched) unless
 /// `--overwrite`, which replaces exactly the files of the manifest; a file the program did
 /// not write blocks the run and is kept.

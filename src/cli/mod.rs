@@ -5,6 +5,7 @@
 
 mod bench;
 mod cases;
+mod converge;
 mod paper;
 mod plot;
 mod progress;
@@ -85,6 +86,12 @@ enum Cmd {
     /// Example: `blastsph sweep chamber-contact --param chamber.water=0.4,0.8,1.0,1.4,1.8
     /// --reference chamber.water=0`
     Sweep(sweep::SweepArgs),
+    /// Run a case at three or more resolutions and report, for every measured quantity,
+    /// the values, the observed order of convergence, the Richardson-extrapolated value and
+    /// the grid convergence index (converge.md, converge.csv, converge.png).
+    ///
+    /// Example: `blastsph converge chamber-air --param chamber.cells=25,50,100`
+    Converge(converge::ConvergeArgs),
     /// Reproduce the paper's studies (sections 5 and 7) and write a report folder with
     /// report.md and the figures.
     Paper {
@@ -219,5 +226,6 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
             overwrite,
         } => paper::paper(out, set, quick, chamber_only, jobs, overwrite),
         Cmd::Sweep(args) => sweep::sweep(&args),
+        Cmd::Converge(args) => converge::converge(&args),
     }
 }

@@ -1,5 +1,6 @@
 //! Jobs: the programs built on the library: one run of a case ([`run`], its end-of-run
-//! files and summary in [`outputs`]), parameter sweeps ([`sweep`]), the paper's
+//! files and summary in [`outputs`]), parameter sweeps ([`sweep`]), convergence studies
+//! ([`converge`]), the paper's
 //! reproduction ([`paper`]), throughput benchmarks ([`bench`]), stop requests by signal
 //! ([`interrupt`]) and checkpoints with resumed runs ([`checkpoint`]).
 //!
@@ -8,6 +9,7 @@
 
 pub mod bench;
 pub mod checkpoint;
+pub mod converge;
 pub mod interrupt;
 pub mod observer;
 pub mod outputs;

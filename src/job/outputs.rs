@@ -68,11 +68,8 @@ pub(crate) fn write<const D: usize>(
             .traces
             .iter()
             .map(|t| {
-                (
-                    t.name.clone(),
-                    t.arrival(&r.gauges.times),
-                    t.positive_impulse(&r.gauges.times),
-                )
+                let s = t.summary(&r.gauges.times, None);
+                (t.name.clone(), s.arrival_t, s.impulse, s.decay_time)
             })
             .collect();
         let v = verify::compare(reference, &r.sim.particles, r.sim.t, &peaks, &timings);

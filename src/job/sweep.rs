@@ -229,12 +229,14 @@ pub fn ratio_summary(points: &[Point], summaries: &[Summary], reference: &Summar
         .iter()
         .zip(summaries)
         .map(|(p, s)| {
+            // a measure that neither run has (a chamber's phase duration) is left out
             let parts: Vec<String> = measures(s)
                 .into_iter()
                 .zip(&refm)
-                .map(|((n, v), (_, r))| match (v, r) {
-                    (Some(v), Some(r)) if *r != 0.0 => format!("{n} x{:.2}", v / r),
-                    _ => format!("{n} -"),
+                .filter_map(|((n, v), (_, r))| match (v, r) {
+                    (None, None) => None,
+                    (Some(v), Some(r)) if *r != 0.0 => Some(format!("{n} x{:.2}", v / r)),
+                    _ => Some(format!("{n} -")),
                 })
                 .collect();
             format!("{}: {}", p.label, parts.join(", "))
@@ -371,7 +373,10 @@ mod tests {
                 position: vec![],
                 peak_p: Some(peak),
                 arrival_t: Some(1e-4),
+                peak_overpressure: None,
                 impulse: None,
+                positive_duration: None,
+                decay_time: None,
                 chamber: None,
             }],
             status: Status::Completed,

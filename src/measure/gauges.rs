@@ -48,17 +48,26 @@ impl GaugeTrace {
         Some(t[k - 1] + f * (t[k] - t[k - 1]))
     }
 
-    /// Positive-phase impulse, Pa s: the integral of the overpressure `p - p0` (`p0` the
-    /// record's first value) from the arrival ([`GaugeTrace::arrival`]) to the first sample
-    /// after it where the overpressure is no longer positive (trapezoidal rule; the end of
-    /// the record if it never falls back). `None` without an arrival.
+    /// Positive-phase impulse, Pa s, of the record after its half-rise arrival
+    /// ([`GaugeTrace::positive_phase`]). `None` without an arrival.
     pub fn positive_impulse(&self, t: &[f64]) -> Option<f64> {
-        let p0 = *self.p.iter().find(|x| x.is_finite())?;
         let ta = self.arrival(t)?;
+        self.positive_phase(t, ta).map(|ph| ph.impulse)
+    }
+
+    /// The positive phase after the arrival time `ta` (s): from the last sample at or below
+    /// the ambient pressure `p0` (the record's first value) before `ta` to the first
+    /// crossing back to `p0` after it (linearly interpolated; `end = None` when the record
+    /// ends inside the phase, as in a closed chamber), with the impulse, the integral of
+    /// the overpressure `p - p0` over it (trapezoidal rule, up to the end of the record if
+    /// the phase does not end). `None` when no sample lies at or after `ta`.
+    pub fn positive_phase(&self, t: &[f64], ta: f64) -> Option<PositivePhase> {
+        let p0 = *self.p.iter().find(|x| x.is_finite())?;
         let k0 = t.iter().position(|&x| x >= ta)?;
         // from the start of the rise: back to the last sample at ambient before the arrival
         let start = (0..k0).rev().find(|&k| !(self.p[k] > p0)).unwrap_or(0);
         let mut sum = 0.0;
+        let mut end = None;
         for k in start..self.p.len() - 1 {
             let (a, b) = (self.p[k] - p0, self.p[k + 1] - p0);
             if !(a.is_finite() && b.is_finite()) {
@@ -66,14 +75,46 @@ impl GaugeTrace {
             }
             if k >= k0 && b <= 0.0 {
                 // the positive phase ends between k and k + 1
-                if a > 0.0 {
-                    sum += 0.5 * a * (t[k + 1] - t[k]) * a / (a - b);
-                }
+                let f = if a > 0.0 { a / (a - b) } else { 0.0 };
+                sum += 0.5 * a.max(0.0) * (t[k + 1] - t[k]) * f;
+                end = Some(t[k] + f * (t[k + 1] - t[k]));
                 break;
             }
             sum += 0.5 * (a.max(0.0) + b.max(0.0)) * (t[k + 1] - t[k]);
         }
-        Some(sum)
+        Some(PositivePhase {
+            start: t[start],
+            end,
+            impulse: sum,
+        })
+    }
+
+    /// The decay time of the peak at sample `k_peak`, s: from the peak to the first time
+    /// after it that the overpressure has fallen to `1/e` of the peak overpressure
+    /// (linearly interpolated; Cole's decay constant `theta` for an exponential pulse).
+    /// `None` when it does not fall that far within the record.
+    pub fn decay_time(&self, t: &[f64], k_peak: usize) -> Option<f64> {
+        let p0 = *self.p.iter().find(|x| x.is_finite())?;
+        let over = self.p[k_peak] - p0;
+        if !(over > 0.0) {
+            return None;
+        }
+        let level = over / std::f64::consts::E;
+        for k in k_peak..self.p.len() - 1 {
+            let (a, b) = (self.p[k] - p0, self.p[k + 1] - p0);
+            if a.is_finite() && b.is_finite() && b <= level {
+                let f = if a > b { (a - level) / (a - b) } else { 1.0 };
+                return Some(t[k] + f * (t[k + 1] - t[k]) - t[k_peak]);
+            }
+        }
+        None
+    }
+
+    /// The index of the largest finite sample in `[from, to)` (the peak's sample).
+    fn argmax(&self, from: usize, to: usize) -> Option<usize> {
+        (from..to.min(self.p.len()))
+            .filter(|&k| self.p[k].is_finite())
+            .max_by(|&a, &b| self.p[a].total_cmp(&self.p[b]))
     }
 
     /// The incident shock (chamber gauges): its arrival time, s, the first time the
@@ -163,34 +204,65 @@ impl GaugeTrace {
     /// the largest pressure of the whole record (`max_p`); other cases: the record's peak
     /// and the half-rise arrival ([`GaugeTrace::arrival`]).
     pub fn summary(&self, times: &[f64], peak_window: Option<f64>) -> GaugeSummary {
-        match peak_window {
-            Some(window) => {
-                let inc = self.incident(times, window);
-                GaugeSummary {
-                    name: self.name.clone(),
-                    position: self.position.clone(),
-                    peak_p: inc.and_then(|(_, p)| finite(p)),
-                    arrival_t: inc.and_then(|(t, _)| finite(t)),
-                    impulse: None,
-                    chamber: Some(ChamberGauge {
-                        max_p: self.peak(),
-                        definition: "arrival: first time the gauge pressure reaches twice its \
-                            initial value; peak: largest pressure within chamber.peak_window \
-                            after it"
-                            .into(),
-                    }),
+        let p0 = self.p.iter().copied().find(|x| x.is_finite());
+        // the arrival, and the samples within which the peak is sought
+        let (arrival, range) = match peak_window {
+            Some(window) => match self.incident(times, window) {
+                Some((ta, _)) => {
+                    let k = times.iter().position(|&x| x >= ta).unwrap_or(times.len());
+                    let e = times
+                        .iter()
+                        .position(|&x| x > ta + window)
+                        .unwrap_or(times.len());
+                    (Some(ta), Some((k.saturating_sub(1), e)))
                 }
-            }
-            None => GaugeSummary {
-                name: self.name.clone(),
-                position: self.position.clone(),
-                peak_p: finite(self.peak()),
-                arrival_t: self.arrival(times).and_then(finite),
-                impulse: self.positive_impulse(times).and_then(finite),
-                chamber: None,
+                None => (None, None),
             },
+            None => (self.arrival(times), Some((0, times.len()))),
+        };
+        let k_peak = range.and_then(|(a, b)| self.argmax(a, b));
+        let peak = k_peak.map(|k| self.p[k]);
+        let phase = arrival.and_then(|ta| self.positive_phase(times, ta));
+        GaugeSummary {
+            name: self.name.clone(),
+            position: self.position.clone(),
+            peak_p: peak.and_then(finite),
+            arrival_t: arrival.and_then(finite),
+            peak_overpressure: match (peak, p0, arrival) {
+                (Some(pk), Some(p0), Some(_)) => finite(pk - p0),
+                _ => None,
+            },
+            impulse: phase.as_ref().and_then(|ph| finite(ph.impulse)),
+            positive_duration: phase
+                .as_ref()
+                .and_then(|ph| ph.end.map(|e| e - ph.start))
+                .and_then(finite),
+            decay_time: arrival
+                .and(k_peak)
+                .and_then(|k| self.decay_time(times, k))
+                .and_then(finite),
+            chamber: peak_window.map(|_| ChamberGauge {
+                max_p: self.peak(),
+                definition: "arrival: first time the gauge pressure reaches twice its \
+                    initial value; peak: largest pressure within chamber.peak_window \
+                    after it; impulse: integral of p - p0 from the start of the rise to \
+                    the return to p0 (to the end of the record in a closed chamber, \
+                    where the pressure stays above p0: positive_duration is then null)"
+                    .into(),
+            }),
         }
     }
+}
+
+/// The positive phase of a gauge record ([`GaugeTrace::positive_phase`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PositivePhase {
+    /// Start of the rise (the last sample at ambient before the arrival), s.
+    pub start: f64,
+    /// Return to the ambient pressure, s; `None` when the record ends inside the phase.
+    pub end: Option<f64>,
+    /// Integral of the overpressure over the phase, Pa s.
+    pub impulse: f64,
 }
 
 #[cfg(test)]
@@ -241,7 +313,10 @@ mod tests {
     }
 
     /// A Friedlander pulse `p0 + P (1 - s/T) e^(-s/T)` arriving at `ta` (a jump, then the
-    /// decay through a negative phase): the positive impulse is `P T / e` exactly.
+    /// decay through a negative phase): the positive impulse is `P T / e` exactly, the
+    /// positive phase lasts `T`, and the overpressure falls to `P/e` at `s` with
+    /// `(1 - s) e^(-s) = 1/e` (0.3178... T, by bisection here); the summary reports them
+    /// with the peak overpressure `P`.
     #[test]
     fn positive_impulse_of_a_friedlander_pulse() {
         let (p0, pk, tp, ta) = (1e5, 3e5, 2e-4, 1e-4);
@@ -265,6 +340,49 @@ mod tests {
         let exact = pk * tp / std::f64::consts::E;
         let i = g.positive_impulse(&t).unwrap();
         assert!((i - exact).abs() < 5e-3 * exact, "{i} vs {exact}");
+        let s = g.summary(&t, None);
+        assert!((s.impulse.unwrap() - exact).abs() < 5e-3 * exact);
+        let dur = s.positive_duration.unwrap();
+        assert!((dur - tp).abs() < 2e-3 * tp, "duration {dur} vs {tp}");
+        // the first sample after the jump lies one sample (1e-3 T) into the decay
+        assert!((s.peak_overpressure.unwrap() - pk).abs() < 3e-3 * pk);
+        // (1 - s) e^-s = 1/e by bisection
+        let (mut lo, mut hi) = (0.0f64, 1.0f64);
+        for _ in 0..60 {
+            let m = 0.5 * (lo + hi);
+            if (1.0 - m) * (-m).exp() > (-1.0f64).exp() {
+                lo = m
+            } else {
+                hi = m
+            }
+        }
+        let decay = s.decay_time.unwrap();
+        assert!(
+            (decay - lo * tp).abs() < 2e-3 * tp,
+            "decay {decay} vs {}",
+            lo * tp
+        );
+    }
+
+    /// In a closed chamber the pressure stays above its initial value: the positive phase
+    /// does not end, its duration is not reported, and the impulse is the integral of the
+    /// overpressure to the end of the record (here the pulse of [`record`]: its triangle and
+    /// the 1 bar that follows, by hand), and the chamber's peak is the incident one.
+    #[test]
+    fn a_phase_that_does_not_end_has_no_duration() {
+        let (t, g) = record();
+        let s = g.summary(&t, Some(1e-4));
+        assert!(s.positive_duration.is_none());
+        assert!((s.peak_p.unwrap() - 50e5).abs() < 1e-6);
+        assert!((s.peak_overpressure.unwrap() - 49e5).abs() < 1e-6);
+        // rise 10-12 us to 49 bar over, decay to 1 bar over at 40 us, then 1 bar to
+        // 499 us with the 2 us spike (399 bar over) at 299-301 us (trapezoids at its edges)
+        let tri = 0.5 * 49e5 * 2e-6 + 0.5 * (49e5 + 1e5) * 28e-6;
+        let flat = 1e5 * (499e-6 - 40e-6);
+        let spike = 398e5 * 2e-6 + 398e5 * 1e-6;
+        let want = tri + flat + spike;
+        let got = s.impulse.unwrap();
+        assert!((got - want).abs() < 2e-3 * want, "{got} vs {want}");
     }
 
     #[test]

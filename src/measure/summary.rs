@@ -163,12 +163,60 @@ impl Summary {
     }
 
     /// The measured quantities of the sweep tables, `(name, value)` in table order: the
-    /// equilibrium pressure, then each gauge's peak and arrival.
+    /// equilibrium pressure, each gauge's peak and arrival, then each gauge's peak
+    /// overpressure, positive impulse and positive-phase duration.
     pub fn measures(&self) -> Vec<(String, Option<f64>)> {
         let mut m = vec![("equilibrium_p".to_string(), self.equilibrium_p())];
         for g in &self.gauges {
             m.push((format!("peak {}", g.name), g.peak_p));
             m.push((format!("arrival {}", g.name), g.arrival_t));
+        }
+        for g in &self.gauges {
+            m.push((format!("overpressure {}", g.name), g.peak_overpressure));
+            m.push((format!("impulse {}", g.name), g.impulse));
+            m.push((format!("duration {}", g.name), g.positive_duration));
+        }
+        m
+    }
+
+    /// The quantities of the `verification` block that have a reference value, `(name,
+    /// value, reference)`: the Sedov shock radius (exact), the L1 errors against an exact
+    /// Riemann solution (exact 0), the gauge peaks against Cole's law and the peak
+    /// overpressures against Kinney & Graham's (empirical). For convergence studies.
+    pub fn reference_measures(&self) -> Vec<(String, Option<f64>, f64)> {
+        let mut m = Vec::new();
+        match &self.verification {
+            Some(Verification::Sedov(s)) => {
+                m.push((
+                    "shock radius".into(),
+                    finite(s.r_shock_sph),
+                    s.r_shock_exact,
+                ));
+            }
+            Some(Verification::Riemann(r)) => {
+                for (n, v) in [("L1 rho", r.l1_rho), ("L1 u", r.l1_u), ("L1 p", r.l1_p)] {
+                    m.push((n.into(), finite(v), 0.0));
+                }
+            }
+            Some(Verification::Cole(c)) => {
+                for p in &c.peaks {
+                    m.push((
+                        format!("peak {} (Cole)", p.gauge),
+                        finite(p.peak_sph),
+                        p.peak_cole,
+                    ));
+                }
+            }
+            Some(Verification::FreeAir(c)) => {
+                for p in &c.peaks {
+                    m.push((
+                        format!("overpressure {} (Kinney & Graham)", p.gauge),
+                        finite(p.overpressure_sph),
+                        p.overpressure_law,
+                    ));
+                }
+            }
+            _ => {}
         }
         m
     }
@@ -199,10 +247,21 @@ pub struct GaugeSummary {
     pub peak_p: Option<f64>,
     /// Arrival time, s.
     pub arrival_t: Option<f64>,
-    /// Positive-phase impulse, Pa s ([`crate::measure::gauges::GaugeTrace::positive_impulse`];
-    /// not for chamber gauges).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Peak overpressure, Pa: the peak above the record's first (ambient) value.
+    #[serde(default)]
+    pub peak_overpressure: Option<f64>,
+    /// Positive-phase impulse, Pa s: the integral of `p - p0` over the positive phase
+    /// ([`crate::measure::gauges::GaugeTrace::positive_phase`]; in a closed chamber to the
+    /// end of the record).
+    #[serde(default)]
     pub impulse: Option<f64>,
+    /// Positive-phase duration, s (null when the record ends inside the phase).
+    #[serde(default)]
+    pub positive_duration: Option<f64>,
+    /// Decay time of the peak, s: from the peak until the overpressure has fallen to 1/e
+    /// of it ([`crate::measure::gauges::GaugeTrace::decay_time`]).
+    #[serde(default)]
+    pub decay_time: Option<f64>,
     /// Chamber gauges: the whole record's largest pressure and the definition used.
     #[serde(flatten)]
     pub chamber: Option<ChamberGauge>,
@@ -305,6 +364,18 @@ pub struct ColePeak {
     pub peak_cole: f64,
     #[serde(deserialize_with = "nan_null")]
     pub ratio: f64,
+    /// Decay time of the computed peak to 1/e, s ([`crate::measure::gauges::GaugeTrace::decay_time`]).
+    #[serde(default = "nan", deserialize_with = "nan_null")]
+    pub decay_sph: f64,
+    /// Cole's decay constant theta, s ([`crate::measure::verify::cole_decay`]).
+    #[serde(default = "nan", deserialize_with = "nan_null")]
+    pub decay_cole: f64,
+    #[serde(default = "nan", deserialize_with = "nan_null")]
+    pub decay_ratio: f64,
+}
+
+fn nan() -> f64 {
+    f64::NAN
 }
 
 /// Gauge peaks of a charge in free air against Kinney & Graham's (1985) empirical law.
@@ -400,7 +471,10 @@ mod tests {
             position: vec![0.0, 0.1],
             peak_p: Some(2e6),
             arrival_t: None,
+            peak_overpressure: Some(1.9e6),
             impulse: (!chamber).then_some(3.5),
+            positive_duration: None,
+            decay_time: Some(2e-5),
             chamber: chamber.then(|| ChamberGauge {
                 max_p: f64::NAN,
                 definition: "d".into(),

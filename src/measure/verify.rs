@@ -323,6 +323,14 @@ pub fn cole_peak(charge_mass_kg: f64, r_m: f64) -> f64 {
     52.4e6 * (charge_mass_kg.cbrt() / r_m).powf(1.13)
 }
 
+/// Cole's decay constant of the TNT underwater shock, s: `theta = 0.084 ms W^(1/3)
+/// (W^(1/3)/R)^(-0.23)`, the time in which the pressure of the exponential pulse falls to
+/// `1/e` of its peak.
+pub fn cole_decay(charge_mass_kg: f64, r_m: f64) -> f64 {
+    let w3 = charge_mass_kg.cbrt();
+    0.084e-3 * w3 * (w3 / r_m).powf(-0.23)
+}
+
 /// Peak incident overpressure, Pa, of a TNT charge of `charge_mass_kg` in free air at
 /// distance `r_m` (m) and ambient pressure `p0` (Pa), Kinney & Graham (1985), "Explosive
 /// Shocks in Air", eq. for the scaled distance `Z = R / W^(1/3)` (m/kg^(1/3)):
@@ -336,8 +344,9 @@ pub fn kinney_graham(charge_mass_kg: f64, r_m: f64, p0: f64) -> f64 {
 /// A gauge's measured peak, for comparisons: (name, distance from the origin in m, peak Pa).
 pub type GaugePeak = (String, f64, f64);
 
-/// A gauge's arrival time (s) and positive impulse (Pa s), by name, where measured.
-pub type GaugeTiming = (String, Option<f64>, Option<f64>);
+/// A gauge's arrival time (s), positive impulse (Pa s) and decay time of the peak (s), by
+/// name, where measured.
+pub type GaugeTiming = (String, Option<f64>, Option<f64>, Option<f64>);
 
 /// Compares the final state (and the gauge peaks) with the reference: the summary's
 /// `verification` block.
@@ -352,7 +361,7 @@ pub fn compare<const D: usize>(
         Reference::Cole {
             charge_mass,
             charge_radius,
-        } => cole_check(*charge_mass, *charge_radius, gauges),
+        } => cole_check(*charge_mass, *charge_radius, gauges, timings),
         Reference::KinneyGraham { charge_mass, p0 } => {
             free_air_check(*charge_mass, *p0, gauges, timings)
         }
@@ -422,11 +431,22 @@ fn free_air_check(
 }
 
 /// Gauge peaks against Cole's law.
-fn cole_check(charge_mass: f64, charge_radius: f64, gauges: &[GaugePeak]) -> Verification {
+fn cole_check(
+    charge_mass: f64,
+    charge_radius: f64,
+    gauges: &[GaugePeak],
+    timings: &[GaugeTiming],
+) -> Verification {
     let peaks = gauges
         .iter()
         .map(|(name, dist, peak)| {
             let cole = cole_peak(charge_mass, *dist);
+            let theta = cole_decay(charge_mass, *dist);
+            let decay = timings
+                .iter()
+                .find(|t| &t.0 == name)
+                .and_then(|t| t.3)
+                .unwrap_or(f64::NAN);
             ColePeak {
                 gauge: name.clone(),
                 r_over_a: dist / charge_radius,
@@ -434,6 +454,9 @@ fn cole_check(charge_mass: f64, charge_radius: f64, gauges: &[GaugePeak]) -> Ver
                 peak_sph: *peak,
                 peak_cole: cole,
                 ratio: peak / cole,
+                decay_sph: decay,
+                decay_cole: theta,
+                decay_ratio: decay / theta,
             }
         })
         .collect();
