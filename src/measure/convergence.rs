@@ -5,9 +5,9 @@
 //!
 //! With `f1, f2, f3` the values on the finest, middle and coarsest resolution, spacings
 //! `h1 < h2 < h3`, `r21 = h2/h1`, `r32 = h3/h2`, `e21 = f2 - f1`, `e32 = f3 - f2`:
-//! - the observed order `p` solves `p = |ln|e32/e21| + q(p)| / ln r21` with
-//!   `q(p) = ln((r21^p - s)/(r32^p - s))`, `s = sign(e32/e21)` (for a constant ratio
-//!   `q = 0`: `p = ln(e32/e21)/ln r`);
+//! - the observed order `p` solves `p ln r21 = ln(e32/e21) + q(p)` with
+//!   `q(p) = ln((r21^p - 1)/(r32^p - 1))` (for a constant ratio `q = 0`:
+//!   `p = ln(e32/e21)/ln r`), found here by bisection;
 //! - the extrapolated value `f_ext = f1 + (f1 - f2)/(r21^p - 1)`;
 //! - the fine-grid convergence index `GCI = 1.25 |(f1 - f2)/f1| / (r21^p - 1)`.
 //!
@@ -60,6 +60,44 @@ pub struct Estimate {
     pub gci: Option<f64>,
 }
 
+/// Largest observed order searched for, and the step of the search for its bracket.
+const MAX_ORDER: f64 = 30.0;
+
+/// The observed order `p > 0` of a monotone triple with `ratio = e32/e21 > 1`: the root of
+/// `ln(ratio) = p ln r21 + ln((r32^p - 1)/(r21^p - 1))` (the power law `f = F + C h^p`
+/// through the three values), bracketed on a grid of `p` up to [`MAX_ORDER`] and refined
+/// by bisection (the fixed-point iteration of the textbooks diverges for unequal ratios
+/// whose `ln r32 > 2 ln r21`). `None` when there is no root below [`MAX_ORDER`].
+fn observed_order(ratio: f64, r21: f64, r32: f64) -> Option<f64> {
+    let target = ratio.ln();
+    let model = |p: f64| p * r21.ln() + ((r32.powf(p) - 1.0) / (r21.powf(p) - 1.0)).ln();
+    let gap = |p: f64| model(p) - target;
+    let mut lo = 1e-6;
+    let mut g_lo = gap(lo);
+    let mut hi = None;
+    let mut p = lo;
+    while p < MAX_ORDER {
+        p += 0.01;
+        let g = gap(p);
+        if g.is_finite() && g_lo.is_finite() && (g >= 0.0) != (g_lo >= 0.0) {
+            hi = Some(p);
+            break;
+        }
+        lo = p;
+        g_lo = g;
+    }
+    let mut hi = hi?;
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if (gap(mid) >= 0.0) == (g_lo >= 0.0) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
 /// The estimate from the values `f = [f1, f2, f3]` (finest first) at the spacings
 /// `h = [h1, h2, h3]` (any unit, `h1 < h2 < h3`).
 pub fn estimate(f: [f64; 3], h: [f64; 3]) -> Estimate {
@@ -98,21 +136,9 @@ pub fn estimate(f: [f64; 3], h: [f64; 3]) -> Estimate {
         return none(Behaviour::Oscillatory);
     }
     let (r21, r32) = (h[1] / h[0], h[2] / h[1]);
-    let s = 1.0; // monotone: e32/e21 > 0
-    let ln = (e32 / e21).abs().ln();
-    let mut p = ln / r21.ln();
-    for _ in 0..200 {
-        let q = ((r21.powf(p) - s) / (r32.powf(p) - s)).ln();
-        let next = (ln + q).abs() / r21.ln();
-        if !next.is_finite() {
-            break;
-        }
-        let done = (next - p).abs() <= 1e-12 * p.abs().max(1.0);
-        p = next;
-        if done {
-            break;
-        }
-    }
+    let Some(p) = observed_order(e32 / e21, r21, r32) else {
+        return none(Behaviour::Divergent);
+    };
     let denom = r21.powf(p) - 1.0;
     if !(p.is_finite() && denom > 0.0) {
         return none(Behaviour::Divergent);
