@@ -371,6 +371,65 @@ fn converge_refuses_what_it_cannot_study_and_writes_its_table() {
     );
 }
 
+/// `optimise` refuses an unknown measure (listing the known ones), bad bounds, an unknown
+/// key and a `--per` it cannot divide by, before any run, with status 1; a search on the
+/// Sod tube (the gauge's peak grows with the left pressure: the minimum at the lower
+/// bound) ends near the bound and writes its path.
+#[test]
+fn optimise_refuses_what_it_cannot_search_and_writes_its_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let optimise = |args: &[&str], out: &std::path::Path| {
+        let mut c = blastsph();
+        c.args(["optimise", "sod", "--set", "particles.n=200"])
+            .args(args)
+            .arg("--out")
+            .arg(out);
+        c.output().unwrap()
+    };
+    let p = ["--param", "regions.0.p=0.5:2"];
+    for (name, args, what) in [
+        ("measure", vec![p[0], p[1], "--minimise", "peak y"], "peak x0.7"),
+        (
+            "bounds",
+            vec!["--param", "regions.0.p=2:1", "--minimise", "peak x0.7"],
+            "lo < hi",
+        ),
+        (
+            "key",
+            vec!["--param", "regions.0.pp=1:2", "--minimise", "peak x0.7"],
+            "pp",
+        ),
+        (
+            "per",
+            vec![p[0], p[1], "--minimise", "peak x0.7", "--per", "mass.water"],
+            "--per mass.water",
+        ),
+    ] {
+        let out_dir = dir.path().join(name);
+        let out = optimise(&args, &out_dir);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{name}: {err}");
+        assert!(err.contains(what), "{name}: {err}");
+        assert!(!out_dir.exists(), "{name}");
+    }
+    let ok = dir.path().join("ok");
+    let out = optimise(&[p[0], p[1], "--minimise", "peak x0.7"], &ok);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in ["optimise.md", "optimise.csv", "optimise.png"] {
+        assert!(ok.join(f).is_file(), "{f} missing");
+    }
+    let line = stdout.lines().find(|l| l.starts_with("optimum:")).unwrap();
+    let x: f64 = line
+        .split("regions.0.p=")
+        .nth(1)
+        .and_then(|s| s.split_whitespace().next())
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(x < 0.55, "{line}");
+}
+
 /// A run owns its folder: a second run into it is refused (its files untouched) unless
 /// `--overwrite`, which replaces exactly the files of the manifest; a file the program did
 /// not write blocks the run and is kept.

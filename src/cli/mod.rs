@@ -6,6 +6,7 @@
 mod bench;
 mod cases;
 mod converge;
+mod optimise;
 mod paper;
 mod plot;
 mod progress;
@@ -92,6 +93,13 @@ enum Cmd {
     ///
     /// Example: `blastsph converge chamber-air --param chamber.cells=25,50,100`
     Converge(converge::ConvergeArgs),
+    /// Find the values of one or two keys within bounds that minimise a measured quantity
+    /// (Brent's method, Nelder-Mead; every run cached), with the path and the optimum
+    /// (optimise.md, optimise.csv, optimise.png).
+    ///
+    /// Example: `blastsph optimise chamber-contact --param chamber.water=0.4:2
+    /// --minimise equilibrium_p --set chamber.cells=50`
+    Optimise(optimise::OptimiseArgs),
     /// Reproduce the paper's studies (sections 5 and 7) and write a report folder with
     /// report.md and the figures.
     Paper {
@@ -227,5 +235,6 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
         } => paper::paper(out, set, quick, chamber_only, jobs, overwrite),
         Cmd::Sweep(args) => sweep::sweep(&args),
         Cmd::Converge(args) => converge::converge(&args),
+        Cmd::Optimise(args) => optimise::optimise(&args),
     }
 }

@@ -1,6 +1,6 @@
 //! Jobs: the programs built on the library: one run of a case ([`run`], its end-of-run
 //! files and summary in [`outputs`]), parameter sweeps ([`sweep`]), convergence studies
-//! ([`converge`]), the paper's
+//! ([`converge`]), design optimisation ([`optimise`]), the paper's
 //! reproduction ([`paper`]), throughput benchmarks ([`bench`]), stop requests by signal
 //! ([`interrupt`]) and checkpoints with resumed runs ([`checkpoint`]).
 //!
@@ -12,6 +12,7 @@ pub mod checkpoint;
 pub mod converge;
 pub mod interrupt;
 pub mod observer;
+pub mod optimise;
 pub mod outputs;
 pub mod paper;
 pub mod run;

@@ -162,19 +162,34 @@ impl Summary {
         self.settling.as_ref().map(|s| &s.equilibrium)
     }
 
-    /// The measured quantities of the sweep tables, `(name, value)` in table order: the
-    /// equilibrium pressure, each gauge's peak and arrival, then each gauge's peak
-    /// overpressure, positive impulse and positive-phase duration.
+    /// The measured quantities of the sweep tables, `(name, value)` in table order
+    /// ([`Summary::measure_names`]): the equilibrium pressure, each gauge's peak and
+    /// arrival, then each gauge's peak overpressure, positive impulse and positive-phase
+    /// duration.
     pub fn measures(&self) -> Vec<(String, Option<f64>)> {
-        let mut m = vec![("equilibrium_p".to_string(), self.equilibrium_p())];
-        for g in &self.gauges {
-            m.push((format!("peak {}", g.name), g.peak_p));
-            m.push((format!("arrival {}", g.name), g.arrival_t));
+        let names = Summary::measure_names(self.gauges.iter().map(|g| g.name.as_str()));
+        let mut values = vec![self.equilibrium_p()];
+        values.extend(self.gauges.iter().flat_map(|g| [g.peak_p, g.arrival_t]));
+        values.extend(
+            self.gauges
+                .iter()
+                .flat_map(|g| [g.peak_overpressure, g.impulse, g.positive_duration]),
+        );
+        names.into_iter().zip(values).collect()
+    }
+
+    /// The names of [`Summary::measures`] for gauges of these names (known before a run:
+    /// `blastsph optimise` checks its measure against them).
+    pub fn measure_names<'a>(gauges: impl Iterator<Item = &'a str> + Clone) -> Vec<String> {
+        let mut m = vec!["equilibrium_p".to_string()];
+        for g in gauges.clone() {
+            m.push(format!("peak {g}"));
+            m.push(format!("arrival {g}"));
         }
-        for g in &self.gauges {
-            m.push((format!("overpressure {}", g.name), g.peak_overpressure));
-            m.push((format!("impulse {}", g.name), g.impulse));
-            m.push((format!("duration {}", g.name), g.positive_duration));
+        for g in gauges {
+            m.push(format!("overpressure {g}"));
+            m.push(format!("impulse {g}"));
+            m.push(format!("duration {g}"));
         }
         m
     }
