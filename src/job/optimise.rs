@@ -389,7 +389,9 @@ impl CaseEvaluator<'_> {
             p.strip_prefix("mass.")
                 .and_then(|mat| s.mass_by_material.get(mat).copied())
         });
+        let unsettled = s.equilibrium().is_some_and(|e| !e.settled);
         let status = match (&s.status, measure) {
+            (Status::Completed, Some(_)) if unsettled => "completed, not settled".to_string(),
             (Status::Completed, Some(_)) => "completed".to_string(),
             (Status::Completed, None) => format!("completed without {}", self.objective.measure),
             (st, _) => format!(
