@@ -388,7 +388,11 @@ fn optimise_refuses_what_it_cannot_search_and_writes_its_path() {
     };
     let p = ["--param", "regions.0.p=0.5:2"];
     for (name, args, what) in [
-        ("measure", vec![p[0], p[1], "--minimise", "peak y"], "peak x0.7"),
+        (
+            "measure",
+            vec![p[0], p[1], "--minimise", "peak y"],
+            "peak x0.7",
+        ),
         (
             "bounds",
             vec!["--param", "regions.0.p=2:1", "--minimise", "peak x0.7"],
@@ -415,7 +419,11 @@ fn optimise_refuses_what_it_cannot_search_and_writes_its_path() {
     let ok = dir.path().join("ok");
     let out = optimise(&[p[0], p[1], "--minimise", "peak x0.7"], &ok);
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     for f in ["optimise.md", "optimise.csv", "optimise.png"] {
         assert!(ok.join(f).is_file(), "{f} missing");
     }

@@ -17,25 +17,14 @@ pub struct ConvergeArgs {
     /// `chamber.cells=25,50,100` or `particles.spacing=0.02,0.01,0.005`), in any order.
     #[arg(long)]
     pub param: String,
-    /// Overrides applied to every run (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
-    /// Runs at a time (default: one per core).
-    #[arg(long)]
-    pub jobs: Option<usize>,
-    /// Output folder (default runs/converge-CASE).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Replace an earlier study's files in the output folder (only those its manifest
-    /// `blastsph-manifest.txt` names); without it a used folder is refused.
-    #[arg(long)]
-    pub overwrite: bool,
+    #[command(flatten)]
+    pub study: super::sweep::StudyArgs,
 }
 
 /// Runs the study, writes its table and figure and prints the table.
 pub fn converge(args: &ConvergeArgs) -> anyhow::Result<()> {
     let src = CaseSource::resolve(&args.case)?;
-    let c = src.parse(&args.set)?;
+    let c = src.parse(&args.study.set)?;
     let (key, values) = sweep::parse_values(&args.param).map_err(anyhow::Error::msg)?;
     if values.len() < 3 {
         anyhow::bail!(
@@ -45,9 +34,10 @@ pub fn converge(args: &ConvergeArgs) -> anyhow::Result<()> {
         );
     }
     let cores = rayon::current_num_threads();
-    let jobs = args.jobs.unwrap_or(cores).clamp(1, values.len());
+    let jobs = args.study.jobs.unwrap_or(cores).clamp(1, values.len());
     let threads = (cores / jobs).max(1);
     let out = args
+        .study
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs").join(format!("converge-{}", c.name)));
@@ -63,11 +53,11 @@ pub fn converge(args: &ConvergeArgs) -> anyhow::Result<()> {
         &src,
         &key,
         &values,
-        &args.set,
+        &args.study.set,
         &out,
         jobs,
         threads,
-        args.overwrite,
+        args.study.overwrite,
         &term,
     )?;
     let md = study.write(&out)?;

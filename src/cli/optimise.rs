@@ -25,9 +25,8 @@ pub struct OptimiseArgs {
     /// optimised keys (e.g. `--per mass.water`).
     #[arg(long)]
     pub per: Option<String>,
-    /// Overrides applied to every run (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
+    #[command(flatten)]
+    pub study: super::sweep::StudyArgs,
     /// Tolerance: Brent's bracket as a fraction of the range; Nelder-Mead's spread of the
     /// simplex's objectives relative to their scale.
     #[arg(long, default_value_t = 0.01)]
@@ -35,19 +34,12 @@ pub struct OptimiseArgs {
     /// Most runs the search may start.
     #[arg(long, default_value_t = 30)]
     pub max_runs: usize,
-    /// Output folder (default runs/optimise-CASE).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Replace an earlier search's files in the output folder (only those its manifests
-    /// name); without it a used folder is refused.
-    #[arg(long)]
-    pub overwrite: bool,
 }
 
 /// Runs the search, writes its table and figure and prints the optimum.
 pub fn optimise(args: &OptimiseArgs) -> anyhow::Result<()> {
     let src = CaseSource::resolve(&args.case)?;
-    let c = src.parse(&args.set)?;
+    let c = src.parse(&args.study.set)?;
     let bounds = args
         .param
         .iter()
@@ -62,7 +54,7 @@ pub fn optimise(args: &OptimiseArgs) -> anyhow::Result<()> {
     }
     // the keys and the measure are checked before any run
     for b in &bounds {
-        let mut set = args.set.clone();
+        let mut set = args.study.set.clone();
         set.push(format!("{}={}", b.key, b.lo));
         set.push(format!("{}={}", b.key, b.hi));
         src.parse(&set)?;
@@ -100,9 +92,14 @@ pub fn optimise(args: &OptimiseArgs) -> anyhow::Result<()> {
     };
     let cores = rayon::current_num_threads();
     // a first simplex of n + 1 points runs in parallel; Brent's method one at a time
-    let jobs = if bounds.len() == 1 { 1 } else { cores.min(3) };
+    let jobs = args
+        .study
+        .jobs
+        .unwrap_or(if bounds.len() == 1 { 1 } else { cores.min(3) })
+        .max(1);
     let threads = (cores / jobs).max(1);
     let out = args
+        .study
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("runs").join(format!("optimise-{}", c.name)));
@@ -120,11 +117,11 @@ pub fn optimise(args: &OptimiseArgs) -> anyhow::Result<()> {
         src: &src,
         bounds: &bounds,
         objective: &objective,
-        set: &args.set,
+        set: &args.study.set,
         out: &out,
         jobs,
         threads,
-        overwrite: args.overwrite,
+        overwrite: args.study.overwrite,
         obs: &term,
     };
     let o = optimise::optimise(&bounds, &objective, &ev, args.tolerance, args.max_runs)?;

@@ -18,20 +18,27 @@ pub struct SweepArgs {
     /// `chamber.water=0`); repeatable. Without it nothing is normalised.
     #[arg(long = "reference", value_name = "KEY=VALUE")]
     pub reference: Vec<String>,
-    /// Overrides applied to every run, e.g. `--set chamber.cells=50` (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub set: Vec<String>,
-    /// Runs at a time (default: one per core).
-    #[arg(long)]
-    pub jobs: Option<usize>,
-    /// Output folder (default runs/sweep-CASE).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub study: StudyArgs,
     /// Most runs a sweep may start (the reference included).
     #[arg(long, default_value_t = 100)]
     pub max_runs: usize,
-    /// Replace an earlier run's files in the output folder (only those its manifest
-    /// `blastsph-manifest.txt` names); without it a used folder is refused.
+}
+
+/// The options every study of several runs takes (`sweep`, `converge`, `optimise`).
+#[derive(clap::Args)]
+pub struct StudyArgs {
+    /// Overrides applied to every run, e.g. `--set chamber.cells=50` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Runs at a time (default: one per core; `optimise` with one key: one).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Output folder (default runs/COMMAND-CASE, e.g. runs/sweep-chamber-contact).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace an earlier run's files in the output folders (only those their manifests
+    /// `blastsph-manifest.txt` name); without it a used folder is refused.
     #[arg(long)]
     pub overwrite: bool,
 }
@@ -64,12 +71,15 @@ pub fn sweep(args: &SweepArgs) -> anyhow::Result<()> {
         case,
         param,
         reference,
+        study,
+        max_runs,
+    } = args;
+    let StudyArgs {
         set,
         jobs,
         out,
-        max_runs,
         overwrite,
-    } = args;
+    } = study;
     let (jobs, out, max_runs, overwrite) = (*jobs, out.clone(), *max_runs, *overwrite);
     let src = CaseSource::resolve(case)?;
     let c = src.parse(set)?;

@@ -93,10 +93,33 @@ const fn stride(d: usize) -> usize {
     2 * d + 7
 }
 
-/// The pair kernel's `(1/r) dW_ij/dr` from `r`, `1/r` and both inverse smoothing
-/// lengths, without branches on `r/h` (the two pieces of eq. (12) are both evaluated and
-/// one is selected, which is cheaper than a mispredicted branch); equal to
-/// [`super::pair_grad`].
+/// One side's `(1/r) dW/dr` of eq. (12) for the pair loops, from `r`, `1/r`, `h` and `1/h`,
+/// without branches on `r/h` (the pieces are all evaluated and one is selected, which is
+/// cheaper than a mispredicted branch). With `CORE`, inside `r < 2h/3` the radial
+/// derivative is held at its extreme value (the Thomas-Couchman core of
+/// [`grad_pair_core`]).
+#[inline(always)]
+fn radial<const D: usize, const CORE: bool>(r: f64, inv_r: f64, h: f64, ih: f64) -> f64 {
+    let s = r * ih;
+    let t = (2.0 - s).max(0.0);
+    let outer = -0.5 * t * t * (inv_r * h);
+    let inner = if CORE && s < 2.0 / 3.0 {
+        -(2.0 / 3.0) * (inv_r * h)
+    } else {
+        -2.0 + 1.5 * s
+    };
+    let g = if s < 1.0 { inner } else { outer };
+    let ih2 = ih * ih;
+    let ihd = match D {
+        1 => ih,
+        2 => ih2,
+        _ => ih2 * ih,
+    };
+    crate::physics::kernel::sigma(D) * ihd * ih2 * g
+}
+
+/// The pair kernel's `(1/r) dW_ij/dr` from `r`, `1/r` and both smoothing lengths with
+/// their inverses; equal to [`super::pair_grad`].
 #[inline(always)]
 pub(super) fn grad_pair<const D: usize>(
     r: f64,
@@ -104,28 +127,14 @@ pub(super) fn grad_pair<const D: usize>(
     (hi, ihi): (f64, f64),
     (hj, ihj): (f64, f64),
 ) -> f64 {
-    #[inline(always)]
-    fn one<const D: usize>(r: f64, inv_r: f64, h: f64, ih: f64) -> f64 {
-        let s = r * ih;
-        let t = (2.0 - s).max(0.0);
-        let outer = -0.5 * t * t * (inv_r * h);
-        let inner = -2.0 + 1.5 * s;
-        let g = if s < 1.0 { inner } else { outer };
-        let ih2 = ih * ih;
-        let ihd = match D {
-            1 => ih,
-            2 => ih2,
-            _ => ih2 * ih,
-        };
-        crate::physics::kernel::sigma(D) * ihd * ih2 * g
-    }
-    0.5 * (one::<D>(r, inv_r, hi, ihi) + one::<D>(r, inv_r, hj, ihj))
+    0.5 * (radial::<D, false>(r, inv_r, hi, ihi) + radial::<D, false>(r, inv_r, hj, ihj))
 }
 
 /// [`grad_pair`] with the Thomas & Couchman (1992, MNRAS 257) core: inside `r < 2h/3`
 /// the kernel's radial derivative is held at its extreme value, `dW/dr = dW/dr(2h/3)`,
 /// instead of falling to zero at `r = 0`, so that two particles of a pair pressed closer
-/// than `2h/3` still push each other apart (the pressure force of a pair never vanishes).
+/// than `2h/3` still push each other apart (the pressure force of a pair never vanishes);
+/// 0 at `r = 0`.
 #[inline(always)]
 pub(super) fn grad_pair_core<const D: usize>(
     r: f64,
@@ -133,34 +142,10 @@ pub(super) fn grad_pair_core<const D: usize>(
     (hi, ihi): (f64, f64),
     (hj, ihj): (f64, f64),
 ) -> f64 {
-    #[inline(always)]
-    fn one<const D: usize>(r: f64, inv_r: f64, h: f64, ih: f64) -> f64 {
-        let s = r * ih;
-        let t = (2.0 - s).max(0.0);
-        let outer = -0.5 * t * t * (inv_r * h);
-        let inner = -2.0 + 1.5 * s;
-        let core = -(2.0 / 3.0) * (inv_r * h);
-        let g = if s < 1.0 {
-            if s < 2.0 / 3.0 {
-                core
-            } else {
-                inner
-            }
-        } else {
-            outer
-        };
-        let ih2 = ih * ih;
-        let ihd = match D {
-            1 => ih,
-            2 => ih2,
-            _ => ih2 * ih,
-        };
-        crate::physics::kernel::sigma(D) * ihd * ih2 * g
-    }
     if !(r > 0.0) {
         return 0.0;
     }
-    0.5 * (one::<D>(r, inv_r, hi, ihi) + one::<D>(r, inv_r, hj, ihj))
+    0.5 * (radial::<D, true>(r, inv_r, hi, ihi) + radial::<D, true>(r, inv_r, hj, ihj))
 }
 
 /// Packs every particle's record into `out` (see [`stride`]): `rho` is the planar density
