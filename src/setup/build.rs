@@ -215,7 +215,13 @@ impl CaseSource {
         equal_mass: Option<f64>,
     ) -> Result<Vec<Vec<f64>>, CaseError> {
         let r = &case.regions[k];
-        let (lo, hi) = r.shape.bounds();
+        // the shape's bounding box within the domain (a region may reach through a
+        // symmetry face: the lattice then starts on the plane)
+        let (mut lo, mut hi) = r.shape.bounds();
+        for a in 0..D {
+            lo[a] = lo[a].max(case.domain.min[a]);
+            hi[a] = hi[a].min(case.domain.max[a]);
+        }
         match &r.layout {
             Layout::Lattice => {
                 let spacing = r

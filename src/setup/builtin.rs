@@ -27,6 +27,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "free-air-sphere",
         include_str!("../../cases/free-air-sphere.toml"),
     ),
+    (
+        "free-air-octant",
+        include_str!("../../cases/free-air-octant.toml"),
+    ),
     ("chamber-air", include_str!("../../cases/chamber-air.toml")),
     (
         "chamber-contact",

@@ -7,6 +7,7 @@
 //!
 //! [`SchemeParams::check`]: crate::physics::scheme::SchemeParams::check
 
+use crate::engine::boundary::FaceKind;
 use crate::physics::detonation::Detonation;
 use crate::physics::material::Material;
 use crate::physics::scheme::Geometry;
@@ -390,11 +391,28 @@ impl CaseSource {
             * (0..d)
                 .map(|a| c.domain.max[a] - c.domain.min[a])
                 .fold(0.0, f64::max);
+        // a region may reach through a symmetry face (it is cut there, the mirror holding
+        // the rest: a sphere centred on the planes of an octant); any other face bounds it
+        let mirrored = |a: usize, upper: bool| {
+            let name = format!(
+                "{}_{}",
+                ["x", "y", "z"][a],
+                if upper { "max" } else { "min" }
+            );
+            c.domain.faces.get(&name) == Some(&FaceKind::Symmetry)
+        };
         for a in 0..d {
-            if lo[a] < c.domain.min[a] - tol || hi[a] > c.domain.max[a] + tol {
+            let below = lo[a] < c.domain.min[a] - tol && !mirrored(a, false);
+            let above = hi[a] > c.domain.max[a] + tol && !mirrored(a, true);
+            let apart = hi[a] <= c.domain.min[a] || lo[a] >= c.domain.max[a];
+            if below || above || apart {
                 return Err(self.err(
                     &key("shape"),
-                    format!("region `{}` lies outside the domain on axis {a}", r.name),
+                    format!(
+                        "region `{}` lies outside the domain on axis {a} (it may reach \
+                         through a symmetry face only)",
+                        r.name
+                    ),
                 ));
             }
         }
@@ -598,5 +616,35 @@ mod tests {
         let bad = base.replacen("max = [0.5]", "max = [1.5]", 1);
         let e = src(&bad).parse(&[]).unwrap_err();
         assert!(e.key.starts_with("regions[0].shape"), "{e}");
+    }
+
+    /// A sphere centred on the symmetry planes of an octant reaches through them (the
+    /// mirrors hold the rest): accepted, and built as the octant of the sphere, its mass
+    /// 1/8 of the whole within the lattice's error (the 1 kg charge of `free-air-octant`
+    /// at 2.5 mm: 0.6 %). Through an open face it is refused.
+    #[test]
+    fn a_region_may_reach_through_a_symmetry_face_only() {
+        let s = CaseSource::resolve("free-air-octant").unwrap();
+        let c = s.parse(&[]).unwrap();
+        let b = s.build::<3>(&c).unwrap();
+        let p = &b.sim.particles;
+        let tnt = b
+            .sim
+            .materials
+            .iter()
+            .position(|m| m.name == "tnt")
+            .unwrap() as u16;
+        let m: f64 = (0..p.n_real)
+            .filter(|&i| p.mat[i] == tnt)
+            .map(|i| p.m[i])
+            .sum();
+        let r: f64 = 0.052716;
+        let eighth = 1630.0 * std::f64::consts::PI / 6.0 * r.powi(3);
+        assert!((m / eighth - 1.0).abs() < 0.01, "{m} vs {eighth}");
+        assert!((0..p.n_real).all(|i| p.x[i].iter().all(|&x| x > 0.0)));
+        let open = s.text.replacen("x_min = \"symmetry\", ", "", 1);
+        let e = src(&open).parse(&[]).unwrap_err();
+        assert!(e.key.starts_with("regions[0].shape"), "{e}");
+        assert!(e.message.contains("symmetry face"), "{e}");
     }
 }
