@@ -391,15 +391,23 @@ impl CaseSource {
             * (0..d)
                 .map(|a| c.domain.max[a] - c.domain.min[a])
                 .fold(0.0, f64::max);
-        // a region may reach through a symmetry face (it is cut there, the mirror holding
-        // the rest: a sphere centred on the planes of an octant); any other face bounds it
+        // a region may reach through a symmetry face when it is its own mirror image there
+        // (a sphere centred on the planes of an octant: it is cut, the mirror holding the
+        // rest); any other face bounds it, and so does a symmetry face for a shape that the
+        // mirror would not reproduce (a box too long: a typo, not a design)
         let mirrored = |a: usize, upper: bool| {
-            let name = format!(
-                "{}_{}",
-                ["x", "y", "z"][a],
-                if upper { "max" } else { "min" }
-            );
-            c.domain.faces.get(&name) == Some(&FaceKind::Symmetry)
+            let side = if upper { "max" } else { "min" };
+            let name = format!("{}_{side}", ["x", "y", "z"][a]);
+            let q = if upper {
+                c.domain.max[a]
+            } else {
+                c.domain.min[a]
+            };
+            let centre = match &r.shape {
+                Shape::Box { min, max } => 0.5 * (min[a] + max[a]),
+                Shape::Sphere { center, .. } | Shape::Shell { center, .. } => center[a],
+            };
+            c.domain.faces.get(&name) == Some(&FaceKind::Symmetry) && (centre - q).abs() <= tol
         };
         for a in 0..d {
             let below = lo[a] < c.domain.min[a] - tol && !mirrored(a, false);
@@ -410,7 +418,7 @@ impl CaseSource {
                     &key("shape"),
                     format!(
                         "region `{}` lies outside the domain on axis {a} (it may reach \
-                         through a symmetry face only)",
+                         through a symmetry face only when centred on it)",
                         r.name
                     ),
                 ));
@@ -621,7 +629,8 @@ mod tests {
     /// A sphere centred on the symmetry planes of an octant reaches through them (the
     /// mirrors hold the rest): accepted, and built as the octant of the sphere, its mass
     /// 1/8 of the whole within the lattice's error (the 1 kg charge of `free-air-octant`
-    /// at 2.5 mm: 0.6 %). Through an open face it is refused.
+    /// at 2.5 mm: 0.6 %). Through an open face it is refused, and so is a sphere off the
+    /// plane.
     #[test]
     fn a_region_may_reach_through_a_symmetry_face_only() {
         let s = CaseSource::resolve("free-air-octant").unwrap();
@@ -646,5 +655,10 @@ mod tests {
         let e = src(&open).parse(&[]).unwrap_err();
         assert!(e.key.starts_with("regions[0].shape"), "{e}");
         assert!(e.message.contains("symmetry face"), "{e}");
+        let off = s
+            .text
+            .replacen("center = [0.0, 0.0, 0.0]", "center = [0.01, 0.0, 0.0]", 1);
+        let e = src(&off).parse(&[]).unwrap_err();
+        assert!(e.key.starts_with("regions[0].shape"), "{e}");
     }
 }
