@@ -86,22 +86,20 @@ pub fn analyse(key: &str, values: &[String], summaries: &[Summary]) -> anyhow::R
             .into_iter()
             .map(|(n, _, r)| (n, Some(r))),
     );
+    // every run's quantities by name, finest first
+    let by_run: Vec<std::collections::HashMap<String, Option<f64>>> = order
+        .iter()
+        .map(|&k| {
+            let s = &summaries[k];
+            let mut m: std::collections::HashMap<_, _> = s.measures().into_iter().collect();
+            m.extend(s.reference_measures().into_iter().map(|(n, v, _)| (n, v)));
+            m
+        })
+        .collect();
     for (name, reference) in names {
-        let values: Vec<Option<f64>> = order
+        let values: Vec<Option<f64>> = by_run
             .iter()
-            .map(|&k| {
-                let s = &summaries[k];
-                s.measures()
-                    .into_iter()
-                    .find(|(n, _)| *n == name)
-                    .and_then(|(_, v)| v)
-                    .or_else(|| {
-                        s.reference_measures()
-                            .into_iter()
-                            .find(|(n, _, _)| *n == name)
-                            .and_then(|(_, v, _)| v)
-                    })
-            })
+            .map(|m| m.get(&name).copied().flatten())
             .collect();
         if values.iter().all(|v| v.is_none()) {
             continue; // a measure no run has (a chamber gauge's phase duration)
@@ -214,7 +212,7 @@ impl Study {
     /// spacings) and `converge.png` into `dir`; returns the Markdown text.
     pub fn write(&self, dir: &Path) -> anyhow::Result<String> {
         let table = self.table();
-        table.write(dir, "converge")?;
+        table.write_csv(dir, "converge")?;
         let mut md = format!("Convergence study over `{}`\n\n| run |", self.key);
         for v in &self.values {
             md += &format!(" {}={v} |", self.key);

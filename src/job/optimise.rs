@@ -188,16 +188,11 @@ impl<E: Evaluate> Search<'_, E> {
 
     fn objective_of(&self, p: &[f64], e: &Evaluation) -> Option<f64> {
         let m = e.measure?;
-        match &self.objective.per {
-            None => Some(m),
-            Some(per) => {
-                let d = match self.bounds.iter().position(|b| &b.key == per) {
-                    Some(k) => Some(p[k]),
-                    None => e.per,
-                }?;
-                (d != 0.0).then(|| m / d)
-            }
+        if self.objective.per.is_none() {
+            return Some(m);
         }
+        let d = divisor(self.bounds, self.objective, p, e)?;
+        (d != 0.0).then(|| m / d)
     }
 
     /// The cost the solver sees: the objective at the clamped point, plus a penalty that
@@ -211,6 +206,16 @@ impl<E: Evaluate> Search<'_, E> {
             .map(|(&v, b)| ((b.lo - v).max(0.0) + (v - b.hi).max(0.0)) / (b.hi - b.lo))
             .sum();
         Ok(f + 10.0 * (1.0 + f.abs()) * out)
+    }
+}
+
+/// The divisor of `--per` at a point: the optimised key's value, or the run's measured
+/// divisor (a material's mass); `None` without `--per`.
+fn divisor(bounds: &[Bound], objective: &Objective, p: &[f64], e: &Evaluation) -> Option<f64> {
+    let per = objective.per.as_ref()?;
+    match bounds.iter().position(|b| &b.key == per) {
+        Some(k) => Some(p[k]),
+        None => e.per,
     }
 }
 
@@ -428,12 +433,13 @@ impl Optimisation {
                 let mut row = vec![(k + 1).to_string()];
                 row.extend(t.params.iter().map(|v| format!("{v}")));
                 row.push(fmt(t.eval.measure));
-                if let Some(per) = &self.objective.per {
-                    let d = match self.bounds.iter().position(|b| &b.key == per) {
-                        Some(i) => Some(t.params[i]),
-                        None => t.eval.per,
-                    };
-                    row.push(fmt(d));
+                if self.objective.per.is_some() {
+                    row.push(fmt(divisor(
+                        &self.bounds,
+                        &self.objective,
+                        &t.params,
+                        &t.eval,
+                    )));
                     row.push(fmt(t.objective));
                 }
                 row.push(if Some(k) == self.best { "*" } else { "" }.into());
@@ -481,7 +487,7 @@ impl Optimisation {
     /// Markdown text.
     pub fn write(&self, dir: &Path) -> anyhow::Result<String> {
         let table = self.table();
-        table.write(dir, "optimise")?;
+        table.write_csv(dir, "optimise")?;
         let mut md = format!(
             "Minimising {}{} over {} ({}; every run cached by its parameters)\n\n",
             self.objective.measure,

@@ -313,6 +313,17 @@ pub fn table(points: &[Point], summaries: &[Summary], reference: Option<&Summary
 impl Table {
     /// Writes `NAME.csv` and `NAME.md` into `dir`; returns the Markdown text.
     pub fn write(&self, dir: &Path, name: &str) -> std::io::Result<String> {
+        self.write_csv(dir, name)?;
+        let md = self.markdown();
+        files::write_atomic(&dir.join(format!("{name}.md")), |w| {
+            std::io::Write::write_all(w, md.as_bytes())
+        })?;
+        Ok(md)
+    }
+
+    /// Writes `NAME.csv` into `dir` (for studies whose Markdown page holds more than the
+    /// table).
+    pub fn write_csv(&self, dir: &Path, name: &str) -> std::io::Result<()> {
         use std::io::Write;
         files::write_atomic(&dir.join(format!("{name}.csv")), |w| {
             writeln!(w, "{}", self.header.join(","))?;
@@ -320,12 +331,7 @@ impl Table {
                 writeln!(w, "{}", r.join(","))?;
             }
             Ok(())
-        })?;
-        let md = self.markdown();
-        files::write_atomic(&dir.join(format!("{name}.md")), |w| {
-            w.write_all(md.as_bytes())
-        })?;
-        Ok(md)
+        })
     }
 
     /// The table in Markdown.
