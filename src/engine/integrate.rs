@@ -142,6 +142,9 @@ pub struct Simulation<const D: usize> {
     pub(super) wall: WallRepulsion,
     /// Work done by the wall repulsion so far, J/m^(3-d) (diagnostic).
     pub wall_work: f64,
+    /// Mean acceleration of each real particle by the wall repulsion over the last step
+    /// when it acts in the drift (its velocity change there over the step), m/s^2.
+    drift_wall_dv: Vec<Vector<D>>,
     /// The density floor's targets at the current positions (`DensityPlan::Floor`).
     floor: Vec<(f64, bool)>,
     /// How the density is updated, as decided by the scheme at the last evaluation.
@@ -195,6 +198,7 @@ impl<const D: usize> Simulation<D> {
             density_plan: DensityPlan::Continuity,
             wall: WallRepulsion::default(),
             wall_work: 0.0,
+            drift_wall_dv: Vec::new(),
             evaluated: false,
             dt_first: 0.0,
         }
@@ -667,6 +671,9 @@ impl<const D: usize> Simulation<D> {
         // kick, the sub-cycled drift under the wall force, the SPH half kick
         let subcycle = self.wall.subcycles();
         let mut wall_work = 0.0;
+        self.drift_wall_dv.clear();
+        self.drift_wall_dv
+            .resize(if subcycle { n } else { 0 }, [0.0; D]);
         for i in 0..n {
             let r = &self.rates[i];
             let mut vh = p.v[i];
@@ -675,7 +682,11 @@ impl<const D: usize> Simulation<D> {
             }
             if subcycle {
                 let (x, h, mat) = (&mut p.x[i], p.h[i], p.mat[i]);
+                let before = vh;
                 wall_work += p.m[i] * self.wall.drift(&self.planes, mat, h, x, &mut vh, dt);
+                if vh != before {
+                    self.drift_wall_dv[i] = std::array::from_fn(|k| (vh[k] - before[k]) / dt);
+                }
             } else {
                 for k in 0..D {
                     p.x[i][k] += dt * vh[k];
@@ -754,6 +765,18 @@ impl<const D: usize> Simulation<D> {
         self.step += 1;
         self.dt = dt;
         self.check()
+    }
+
+    /// The acceleration of real particle `i` by the walls' repulsion, m/s^2: its mean over
+    /// the last step when the force acts in the drift (one global step), else its value at
+    /// the particle's last evaluation (a diagnostic: the wall loads).
+    pub fn repulsion_acceleration(&self, i: usize) -> Vector<D> {
+        if self.wall.subcycles() {
+            self.drift_wall_dv.get(i).copied().unwrap_or([0.0; D])
+        } else {
+            let a = self.wall.acceleration_of(i);
+            std::array::from_fn(|k| a[k])
+        }
     }
 
     /// Stops the run if a real particle is found beyond a wall.

@@ -29,7 +29,7 @@ pub const FILE: &str = "checkpoint.bin";
 pub const DEFAULT_EVERY_S: f64 = 600.0;
 
 /// Format version of [`Checkpoint`] (2: the splitting state left the simulation state, 2026-12-21).
-const VERSION: u32 = 2;
+const VERSION: u32 = 3;
 
 /// Everything a resumed run needs.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -63,6 +63,9 @@ pub struct RunState {
     pub history: Vec<([f64; 6], String, String)>,
     pub gauge_times: Vec<f64>,
     pub gauge_p: Vec<Vec<f64>>,
+    /// The wall segments' sample times and records.
+    pub wall_times: Vec<f64>,
+    pub wall_p: Vec<Vec<f64>>,
     pub monitor: Option<Monitor>,
     pub gas_avg: Option<Vec<(f64, f64)>>,
     pub pvd: Vec<(f64, String)>,
@@ -98,6 +101,8 @@ pub(crate) fn write<const D: usize>(
                 .collect(),
             gauge_times: r.gauges.times.clone(),
             gauge_p: r.gauges.traces.iter().map(|t| t.p.clone()).collect(),
+            wall_times: r.walls.times.clone(),
+            wall_p: r.walls.traces.iter().map(|t| t.p.clone()).collect(),
             monitor: r.watch.as_ref().map(|w| w.monitor.clone()),
             gas_avg: r.watch.as_ref().map(|w| w.gas_avg.clone()),
             pvd: r.pvd.clone(),
@@ -142,6 +147,13 @@ fn restore_run<const D: usize>(r: &mut Running<D>, st: RunState) -> Result<(), S
     }
     r.gauges.times = st.gauge_times;
     for (t, p) in r.gauges.traces.iter_mut().zip(st.gauge_p) {
+        t.p = p;
+    }
+    if st.wall_p.len() != r.walls.traces.len() {
+        return Err("the saved wall segments do not match the case's".into());
+    }
+    r.walls.times = st.wall_times;
+    for (t, p) in r.walls.traces.iter_mut().zip(st.wall_p) {
         t.p = p;
     }
     match (&mut r.watch, st.monitor, st.gas_avg) {

@@ -13,7 +13,7 @@ use crate::setup::schema::Case;
 
 /// The files of [`write`] whose names do not depend on the run (besides `NAME.pvd`):
 /// claimed in the output folder's manifest before the first step.
-pub(crate) const FILES: [&str; 10] = [
+pub(crate) const FILES: [&str; 11] = [
     crate::job::checkpoint::FILE,
     "gauges.csv",
     "history.csv",
@@ -24,6 +24,7 @@ pub(crate) const FILES: [&str; 10] = [
     "equilibrium.csv",
     "peaks.csv",
     "snapshots.csv",
+    "wall_loads.csv",
 ];
 
 /// Writes the run's files and returns its summary (also written as `summary.json`).
@@ -40,6 +41,12 @@ pub(crate) fn write<const D: usize>(
     let gp: Vec<Vec<f64>> = g.traces.iter().map(|t| t.p.clone()).collect();
     files::write_gauges_csv(&out.join("gauges.csv"), &gnames, &g.times, &gp)?;
     csv::write_history(&out.join("history.csv"), &r.history)?;
+    if !r.walls.is_empty() {
+        let w = &r.walls;
+        let names: Vec<String> = w.traces.iter().map(|t| t.name.clone()).collect();
+        let p: Vec<Vec<f64>> = w.traces.iter().map(|t| t.p.clone()).collect();
+        files::write_gauges_csv(&out.join("wall_loads.csv"), &names, &w.times, &p)?;
+    }
     // the folder held none of an earlier run's files (crate::output::folder)
     let state_file = match status(r, error) {
         Status::Completed => "final.csv",
@@ -142,6 +149,10 @@ fn summary<const D: usize>(
         gauges: r
             .gauges
             .summaries(case.chamber.as_ref().map(|c| c.peak_window)),
+        wall_loads: r.walls.summaries(
+            case.chamber.as_ref().map(|c| c.peak_window),
+            case.wall_loads.average,
+        ),
         escaped_particles: escaped_particles(sim, &case.domain),
         wall_repulsion_work: sim.wall_work,
         resolution: {

@@ -13,6 +13,7 @@ use crate::measure::equilibrium::Watch;
 use crate::measure::gauges::Gauges;
 use crate::measure::mixing::{self, ResolutionSummary, StraySample};
 use crate::measure::summary::Summary;
+use crate::measure::wall_loads::WallLoads;
 use crate::output::csv::{self, HistoryRow};
 use crate::output::files;
 use crate::output::folder::OutputFolder;
@@ -97,7 +98,8 @@ fn run_inner<const D: usize, F: FnOnce(&mut Running<D>) -> Result<usize, String>
         case,
         gauges,
         output_times,
-        ..
+        domain_min,
+        domain_max,
     } = built;
     // the folder is claimed (and found writable) before the first step; a resumed run
     // goes on in its own
@@ -115,7 +117,7 @@ fn run_inner<const D: usize, F: FnOnce(&mut Running<D>) -> Result<usize, String>
         obs.started(&case.name, case.time.end);
     }
     let started = Instant::now();
-    let mut r = Running::new(sim, &case, gauges, folder);
+    let mut r = Running::new(sim, &case, gauges, (domain_min, domain_max), folder);
     let start = match restore {
         Some(f) => f(&mut r).map_err(anyhow::Error::msg)?,
         None => 0,
@@ -153,6 +155,8 @@ pub(crate) struct Running<const D: usize> {
     pub mass0: f64,
     pub energy0: f64,
     pub gauges: Gauges<D>,
+    /// The pressure on the walls' segments ([`crate::measure::wall_loads`]).
+    pub walls: WallLoads<D>,
     /// Closed chambers and cases with `[equilibrium]`: the settling test.
     pub watch: Option<Watch<D>>,
     pub history: Vec<HistoryRow>,
@@ -179,6 +183,7 @@ impl<const D: usize> Running<D> {
         mut sim: Simulation<D>,
         case: &Case,
         gauge_pts: Vec<(String, crate::vector::Vector<D>, Option<Vec<bool>>)>,
+        (min, max): (crate::vector::Vector<D>, crate::vector::Vector<D>),
         folder: OutputFolder,
     ) -> Self {
         let names: Vec<String> = sim.materials.iter().map(|m| m.name.clone()).collect();
@@ -191,6 +196,7 @@ impl<const D: usize> Running<D> {
             .or_else(|| case.chamber.as_ref().map(|_| Default::default()));
         let mut watch = settling.map(|s| Watch::new(s, &gauge_pts, sim.gas_materials()));
         let gauges = Gauges::new(gauge_pts, &sim);
+        let walls = WallLoads::new(&sim, &min, &max, case.wall_loads.segment);
         let history = vec![history_row(&sim, &names)];
         let mut resolution = ResolutionSummary {
             particles_initial: mixing::particles_by_material(&sim, &names),
@@ -208,6 +214,7 @@ impl<const D: usize> Running<D> {
             mass0,
             energy0,
             gauges,
+            walls,
             watch,
             history,
             pvd: Vec::new(),
@@ -229,6 +236,7 @@ impl<const D: usize> Running<D> {
         self.particle_steps += sim.updates;
         self.pair_count += sim.pairs;
         self.gauges.sample(sim);
+        self.walls.sample(sim);
         if sim.step.is_multiple_of(mixing::RATIO_EVERY) {
             self.resolution.sample(sim, &self.names, self.stray);
         }

@@ -94,6 +94,11 @@ pub struct Summary {
     pub mass_by_material: BTreeMap<String, f64>,
     pub counters: Counters,
     pub gauges: Vec<GaugeSummary>,
+    /// The pressure on each wall segment ([`crate::measure::wall_loads`]): its peak (the
+    /// reflected pressure), arrival, impulse and positive phase as for a gauge, and its
+    /// last value (empty without walls).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wall_loads: Vec<WallLoadSummary>,
     /// Real particles outside the domain box at the end.
     pub escaped_particles: usize,
     /// Work of the wall repulsion forces, J/m^(3-d).
@@ -165,7 +170,7 @@ impl Summary {
     /// The measured quantities of the sweep tables, `(name, value)` in table order
     /// ([`Summary::measure_names`]): the equilibrium pressure, each gauge's peak and
     /// arrival, then each gauge's peak overpressure, positive impulse and positive-phase
-    /// duration.
+    /// duration, then the largest peak and impulse over the wall segments.
     pub fn measures(&self) -> Vec<(String, Option<f64>)> {
         let names = Summary::measure_names(self.gauges.iter().map(|g| g.name.as_str()));
         let mut values = vec![self.equilibrium_p()];
@@ -175,10 +180,20 @@ impl Summary {
                 .iter()
                 .flat_map(|g| [g.peak_overpressure, g.impulse, g.positive_duration]),
         );
+        // the most loaded wall segment (no value without walls)
+        let largest = |f: fn(&WallLoadSummary) -> Option<f64>| {
+            self.wall_loads
+                .iter()
+                .filter_map(f)
+                .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))))
+        };
+        values.push(largest(|w| w.load.peak_p));
+        values.push(largest(|w| w.load.impulse));
         names.into_iter().zip(values).collect()
     }
 
-    /// The names of [`Summary::measures`] for gauges of these names (known before a run:
+    /// The names of [`Summary::measures`] for gauges of these names (`wall peak` and
+    /// `wall impulse`: the largest over the wall segments) (known before a run:
     /// `blastsph optimise` checks its measure against them).
     pub fn measure_names<'a>(gauges: impl Iterator<Item = &'a str> + Clone) -> Vec<String> {
         let mut m = vec!["equilibrium_p".to_string()];
@@ -191,6 +206,8 @@ impl Summary {
             m.push(format!("impulse {g}"));
             m.push(format!("duration {g}"));
         }
+        m.push("wall peak".into());
+        m.push("wall impulse".into());
         m
     }
 
@@ -280,6 +297,16 @@ pub struct GaugeSummary {
     /// Chamber gauges: the whole record's largest pressure and the definition used.
     #[serde(flatten)]
     pub chamber: Option<ChamberGauge>,
+}
+
+/// One wall segment in the summary: its measures as a gauge's, and its pressure at the
+/// end of the run.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct WallLoadSummary {
+    #[serde(flatten)]
+    pub load: GaugeSummary,
+    /// The segment's pressure at the last sample, Pa.
+    pub final_p: Option<f64>,
 }
 
 /// What a chamber gauge adds to [`GaugeSummary`].

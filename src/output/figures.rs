@@ -42,6 +42,7 @@ fn column(head: &[String], name: &str) -> Option<usize> {
 pub fn plot_run_dir(dir: &Path) -> io::Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     gauges_figure(dir, &mut out)?;
+    wall_loads_figure(dir, &mut out)?;
     profiles_figure(dir, &mut out)?;
     peaks_figure(dir, &mut out)?;
     snapshots_figure(dir, &mut out)?;
@@ -70,6 +71,48 @@ fn gauges_figure(dir: &Path, out: &mut Vec<PathBuf>) -> io::Result<()> {
             out.push(f);
         }
     }
+    Ok(())
+}
+
+/// `wall_loads.png`: the pressure on each wall against time, one panel per wall, one
+/// line per segment (labelled by its centre along the wall).
+fn wall_loads_figure(dir: &Path, out: &mut Vec<PathBuf>) -> io::Result<()> {
+    let f = dir.join("wall_loads.csv");
+    if !f.exists() {
+        return Ok(());
+    }
+    let (head, rows) = read_csv(&f)?;
+    if head.len() < 2 || rows.is_empty() {
+        return Ok(());
+    }
+    // the walls in their order of appearance, each with its columns
+    let mut walls: Vec<(String, Vec<usize>)> = Vec::new();
+    for (k, name) in head.iter().enumerate().skip(1) {
+        let face = name.split('@').next().unwrap_or(name).to_string();
+        match walls.iter_mut().find(|(w, _)| *w == face) {
+            Some((_, cols)) => cols.push(k),
+            None => walls.push((face, vec![k])),
+        }
+    }
+    let panels: Vec<Plot> = walls
+        .iter()
+        .map(|(face, cols)| {
+            let mut plot = Plot::new(
+                format!("Load on the wall {face} by segment"),
+                "time t (s)",
+                "wall pressure p (Pa)",
+            );
+            for &k in cols {
+                let label = head[k].split_once('@').map_or("", |(_, at)| at);
+                let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[k])).collect();
+                plot = plot.series(Series::line(label.to_string(), thin(&pts, 2000)));
+            }
+            plot
+        })
+        .collect();
+    let png = dir.join("wall_loads.png");
+    crate::output::plot::write_panels(&png, &panels, 2.min(panels.len()), 900, 600)?;
+    out.push(png);
     Ok(())
 }
 

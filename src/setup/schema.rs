@@ -52,6 +52,10 @@ pub struct Case {
     pub blast: Option<Blast>,
     #[serde(default)]
     pub gauges: Vec<Gauge>,
+    /// The wall segments over which the wall loads are averaged
+    /// ([`crate::measure::wall_loads`]).
+    #[serde(default)]
+    pub wall_loads: WallLoadSpec,
     /// Exact solution to compare the final state with (optional).
     #[serde(default)]
     pub reference: Option<crate::measure::verify::Reference>,
@@ -235,6 +239,18 @@ pub struct Gauge {
     /// (see README, Confined chamber) passing over it.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub materials: Vec<String>,
+}
+
+/// The `[wall_loads]` table: the pressure on the rigid walls, averaged over segments.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WallLoadSpec {
+    /// Longest side of a wall segment, m (0: a tenth of the wall's longest side).
+    pub segment: f64,
+    /// The summary's measures of a segment (peak, arrival, impulse) are those of its
+    /// record averaged over the last `average` s at each sample (0: the samples as they
+    /// are; `wall_loads.csv` holds the samples either way).
+    pub average: f64,
 }
 
 /// The face names of a `d`-dimensional domain: `x_min`, `x_max`, `y_min`, ...

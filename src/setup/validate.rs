@@ -95,6 +95,20 @@ impl CaseSource {
             self.check_region(c, k, r, &mats)?;
         }
         self.check_blast(c)?;
+        let seg = c.wall_loads.segment;
+        if !(seg >= 0.0 && seg.is_finite()) {
+            return Err(self.err(
+                "wall_loads.segment",
+                format!("expected a length in m, >= 0 (0: a tenth of each wall), got {seg}"),
+            ));
+        }
+        let avg = c.wall_loads.average;
+        if !(avg >= 0.0 && avg.is_finite()) {
+            return Err(self.err(
+                "wall_loads.average",
+                format!("expected a time in s, >= 0 (0: no averaging), got {avg}"),
+            ));
+        }
         self.check_gauges(c, &mats)
     }
 

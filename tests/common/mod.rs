@@ -24,6 +24,7 @@ pub fn run_source<const D: usize>(src: &CaseSource, set: &[&str]) -> RunReport<D
 }
 
 /// Runs a built-in case (or a case file) by name; see [`run_source`].
+#[allow(dead_code)]
 pub fn run_case<const D: usize>(case: &str, set: &[&str]) -> RunReport<D> {
     run_source::<D>(&CaseSource::resolve(case).unwrap(), set)
 }

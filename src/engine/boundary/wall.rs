@@ -148,6 +148,13 @@ impl WallRepulsion {
         self.dt
     }
 
+    /// The repulsion's acceleration of real particle `i` per axis as of its last
+    /// evaluation, m/s^2, when the force acts in the rates (zero when it acts in the drift,
+    /// and without walls).
+    pub fn acceleration_of(&self, i: usize) -> [f64; 3] {
+        self.acc_of.get(i).copied().unwrap_or([0.0; 3])
+    }
+
     /// The step limit of real particle `i` as of its last evaluation, s (infinite away
     /// from the walls and without walls).
     pub fn step_limit_of(&self, i: usize) -> f64 {

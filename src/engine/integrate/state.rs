@@ -112,6 +112,8 @@ impl<const D: usize> Simulation<D> {
                 dln_rho_planar: c[5],
                 dv: std::array::from_fn(|k| c[RATE_SCALARS + k]),
                 pairs,
+                // a diagnostic (the wall loads), recomputed by the next step's evaluation
+                mirror_dv: [[0.0; D]; 2],
             })
             .collect();
         self.r0 = s.r0;

@@ -31,6 +31,12 @@ pub struct Rates<const D: usize> {
     pub dln_rho_planar: f64,
     /// Number of interacting neighbours (self excluded).
     pub pairs: u32,
+    /// The part of `dv` that the mirror particles (ghosts) exert, m/s^2, by the face it
+    /// comes through: `mirror_dv[side][k]` is the component along axis `k` of the pushes of
+    /// the ghosts mirrored across the lower (`side` 0) or upper (1) face normal to `k` (a
+    /// corner ghost gives each of its faces its own component). The reaction on the face is
+    /// the wall load of [`crate::measure::wall_loads`].
+    pub mirror_dv: [Vector<D>; 2],
 }
 
 impl<const D: usize> Default for Rates<D> {
@@ -44,6 +50,7 @@ impl<const D: usize> Default for Rates<D> {
             v_rel_max: 0.0,
             dln_rho_planar: 0.0,
             pairs: 0,
+            mirror_dv: [[0.0; D]; 2],
         }
     }
 }
@@ -196,6 +203,25 @@ pub fn compute_rates<const D: usize>(
         });
 }
 
+/// Adds the push `push(k)` (m/s^2 along axis `k`) of ghost `j` on a real particle to
+/// `mirror` ([`Rates::mirror_dv`]): each component along an axis across which the ghost
+/// is mirrored (its coordinate differs from its source's), to the face on the ghost's side.
+#[inline]
+pub fn add_mirror_push<const D: usize>(
+    p: &Particles<D>,
+    j: usize,
+    push: impl Fn(usize) -> f64,
+    mirror: &mut [Vector<D>; 2],
+) {
+    let s = p.src[j] as usize;
+    for k in 0..D {
+        let (xj, xs) = (p.x[j][k], p.x[s][k]);
+        if xj != xs {
+            mirror[(xj > xs) as usize][k] += push(k);
+        }
+    }
+}
+
 #[inline(always)]
 fn rates_of<const D: usize>(
     i: usize,
@@ -253,6 +279,9 @@ fn rates_of<const D: usize>(
         let f = mj * (pti + fj[PT] + pi_ij) * g;
         for k in 0..D {
             acc.dv[k] -= f * dx[k];
+        }
+        if j >= p.n_fixed_end {
+            add_mirror_push(p, j, |k| -f * dx[k], &mut acc.mirror_dv);
         }
         // eq. (17c): the symmetric half-sum
         de += 0.5 * f * vr;

@@ -519,6 +519,10 @@ pub fn compute_rates<const D: usize>(
         sums[i].add(&t, mj, t.rho_j, 1.0);
         if j < n {
             sums[j].add(&t, mi, t.rho_i, -1.0);
+        } else if j >= p.n_fixed_end {
+            // a ghost: its push is also the mirror face's (the wall load)
+            let f = mj * t.w * t.ps;
+            super::rates::add_mirror_push(p, j, |k| -f * t.e[k], &mut sums[i].mirror);
         }
         if let Some(g) = geo {
             // the pair form of the quasi-1D energy source (docs/equations.md, section 8):
@@ -771,6 +775,8 @@ struct Sums<const D: usize> {
     /// Quasi-1D only: `sum_j m_j (1/2) 2 S_ij |grad W| p* u* (A_i - A_j)`, with the shell
     /// measures `A` up to their constant ([`GeoFactors::area`]).
     hoop: f64,
+    /// The ghosts' pushes by face ([`Rates::mirror_dv`]).
+    mirror: [[f64; D]; 2],
 }
 
 impl<const D: usize> Default for Sums<D> {
@@ -784,6 +790,7 @@ impl<const D: usize> Default for Sums<D> {
             vrel2: 0.0,
             pairs: 0,
             hoop: 0.0,
+            mirror: [[0.0; D]; 2],
         }
     }
 }
@@ -824,6 +831,7 @@ impl<const D: usize> Sums<D> {
             drho: rhoi * rhoi * self.rho,
             dln_rho_planar: rhoi * self.rho,
             pairs: self.pairs,
+            mirror_dv: self.mirror,
         };
         if let Some(g) = geo {
             // geometric source terms (docs/equations.md)
