@@ -37,6 +37,14 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../cases/chamber-contact.toml"),
     ),
     ("chamber-gap", include_str!("../../cases/chamber-gap.toml")),
+    (
+        "chamber3d-air",
+        include_str!("../../cases/chamber3d-air.toml"),
+    ),
+    (
+        "chamber3d-contact",
+        include_str!("../../cases/chamber3d-contact.toml"),
+    ),
 ];
 
 #[cfg(test)]

@@ -142,28 +142,30 @@ impl ChamberSpec {
         Ok(())
     }
 
-    /// The domain, regions and default gauges of the chamber.
-    pub fn expand(&self) -> Expanded {
+    /// The domain, regions and default gauges of the chamber in `d` dimensions (2: the
+    /// paper's quarter of a square chamber; 3: the octant of a cube chamber around a cube
+    /// charge, symmetry planes x = y = z = 0 and walls at x = y = z = L; docs/chamber.md).
+    pub fn expand(&self, d: usize) -> Expanded {
         let l = self.half_side;
         let mut faces = BTreeMap::new();
-        faces.insert("x_min".to_string(), FaceKind::Symmetry);
-        faces.insert("y_min".to_string(), FaceKind::Symmetry);
-        faces.insert("x_max".to_string(), self.walls);
-        faces.insert("y_max".to_string(), self.walls);
+        for a in ["x", "y", "z"].iter().take(d) {
+            faces.insert(format!("{a}_min"), FaceKind::Symmetry);
+            faces.insert(format!("{a}_max"), self.walls);
+        }
         let domain = Domain {
-            min: vec![0.0, 0.0],
-            max: vec![l, l],
+            min: vec![0.0; d],
+            max: vec![l; d],
             faces,
         };
         let layout = Layout::Stretched {
-            origin: vec![0.0, 0.0],
+            origin: vec![0.0; d],
             spacing: self.first_cell(),
             factor: self.factor,
             breaks: self.breaks(),
         };
         let square = |s: f64| Shape::Box {
-            min: vec![0.0, 0.0],
-            max: vec![s, s],
+            min: vec![0.0; d],
+            max: vec![s; d],
         };
         let region = |name: &str, material: &str, s: f64| Region {
             name: name.into(),
@@ -184,7 +186,7 @@ impl ChamberSpec {
         if self.charge_refine > 1 {
             let k = self.charge_refine as f64;
             charge.layout = Layout::Stretched {
-                origin: vec![0.0, 0.0],
+                origin: vec![0.0; d],
                 spacing: self.first_cell() / k,
                 factor: self.factor.powf(1.0 / k),
                 breaks: vec![self.charge],
@@ -192,7 +194,7 @@ impl ChamberSpec {
         }
         charge.detonation = Some(match self.initiation {
             Initiation::Programmed => Detonation::Programmed {
-                point: vec![0.0, 0.0],
+                point: vec![0.0; d],
                 velocity: None,
             },
             Initiation::Instantaneous => Detonation::Instantaneous,
@@ -209,7 +211,8 @@ impl ChamberSpec {
             .iter()
             .map(|(n, x)| Gauge {
                 name: n.to_string(),
-                position: x.to_vec(),
+                // in 3D in the plane z = 0: on the axis and the face diagonal
+                position: (0..d).map(|k| x.get(k).copied().unwrap_or(0.0)).collect(),
                 materials: if self.gauge_products {
                     vec![self.gas.clone(), self.explosive.clone()]
                 } else {

@@ -30,10 +30,11 @@ impl CaseSource {
             return Ok(());
         };
         spec.check().map_err(|(k, m)| self.err(k, m))?;
-        if c.dimension != 2 {
+        if !(2..=3).contains(&c.dimension) {
             return Err(self.err(
                 "dimension",
-                "a [chamber] case is 2D: expected dimension = 2",
+                "a [chamber] case is 2D (the paper's square chamber) or 3D (a cube chamber): \
+                 expected dimension = 2 or 3",
             ));
         }
         if !c.regions.is_empty() || !c.domain.min.is_empty() || !c.domain.max.is_empty() {
@@ -43,7 +44,7 @@ impl CaseSource {
                  (or [chamber])",
             ));
         }
-        let ex = spec.expand();
+        let ex = spec.expand(c.dimension);
         c.domain = ex.domain;
         c.regions = ex.regions;
         if c.gauges.is_empty() {
