@@ -90,6 +90,12 @@ fn water_mitigates_the_blast_in_the_chamber() {
     for (s, w) in std::iter::once((&air, 0.0)).chain(water.iter().zip(WATER)) {
         bookkeeping(s, w);
     }
+    // the walls of the settled chamber carry its gas pressure (without water: behind a
+    // shield the water that reached the walls carries it, and is only printed)
+    walls_carry_the_gas_pressure(&air, "water 0", 0.05);
+    for (s, w) in water.iter().zip(WATER) {
+        walls_carry_the_gas_pressure(s, &format!("water {w}"), f64::INFINITY);
+    }
     let p_air = air.equilibrium_p().unwrap();
     for (s, w) in water.iter().zip(WATER) {
         // water lowers the equilibrium gas pressure
@@ -259,4 +265,66 @@ fn gas_pressure_does_not_depend_on_1e_12_perturbations() {
         let p = p_eq(r);
         assert!((p / p0 - 1.0).abs() < 0.01, "seed {k}: {p} vs {p0}");
     }
+}
+
+/// At the end of a settled chamber run the walls carry the gas pressure: the mean of the
+/// wall segments' last loads (equal segments) within `tol` of the gas volume average.
+fn walls_carry_the_gas_pressure(s: &Summary, label: &str, tol: f64) {
+    let loads: Vec<f64> = s.wall_loads.iter().filter_map(|w| w.final_p).collect();
+    assert!(!loads.is_empty(), "{label}: no wall loads");
+    let mean = loads.iter().sum::<f64>() / loads.len() as f64;
+    let gas = s
+        .equilibrium()
+        .and_then(|e| e.gas_volume_average_p)
+        .unwrap();
+    println!(
+        "{label}: wall load at the end {mean:.4e} Pa (segments {:.4e} to {:.4e}), gas {gas:.4e}",
+        loads.iter().cloned().fold(f64::INFINITY, f64::min),
+        loads.iter().cloned().fold(0.0, f64::max)
+    );
+    assert!(
+        (mean / gas - 1.0).abs() < tol,
+        "{label}: wall load {mean} against the gas pressure {gas}"
+    );
+}
+
+/// The 3D chamber without water (`chamber3d-air`, an octant of 20 cells per axis, 8063
+/// particles): completed, energy conserved within 2 %, no particle outside, the TNT mass
+/// exact, settled with its equilibrium pressure inside the 3D energy bracket
+/// 0.3-0.4 E/V, and its walls loaded with the gas pressure at the end within 5 % (the
+/// chamber still rings: kinetic fraction 3e-3). Measured on 2026-12-21: settled at 3.9 ms at
+/// 4.30 bar (bracket 3.37-4.50), wall load 4.17 bar (-3 %), 64 s on 2 threads.
+#[test]
+#[ignore = "long verification suite, run by .ci/run (one 3D chamber run, about a minute)"]
+fn chamber3d_without_water_settles_inside_the_energy_bracket() {
+    let out = std::env::temp_dir().join(format!("blastsph-chamber3d-{}", std::process::id()));
+    let src = CaseSource::resolve("chamber3d-air").unwrap();
+    let points = vec![Point {
+        label: "air".into(),
+        overrides: vec![],
+    }];
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut s = sweep::run_all(&src, &points, &out, 1, threads, false, &NoObserver).unwrap();
+    let _ = std::fs::remove_dir_all(&out);
+    let s = s.remove(0);
+    let e = s.equilibrium().unwrap();
+    println!(
+        "3D: {:?}, drift {:+.3e}, p_eq {:?} settled {} at {:?}, bracket {:?}, {} s",
+        s.status, s.energy_drift, e.p, e.settled, e.t, e.energy_bracket, s.wall_s
+    );
+    assert_eq!(s.status, Status::Completed, "{:?}", s.error);
+    assert!(
+        s.energy_drift.abs() < 0.02,
+        "energy drift {}",
+        s.energy_drift
+    );
+    assert_eq!(s.escaped_particles, 0);
+    let a: f64 = 0.025;
+    let tnt = 1630.0 * a.powi(3);
+    let m = s.mass_by_material["tnt"];
+    assert!((m - tnt).abs() < 1e-9 * tnt, "TNT mass {m} vs {tnt}");
+    assert!(e.settled, "not settled");
+    let b = e.energy_bracket.as_ref().unwrap();
+    assert!(b.within, "p_eq {:?} outside {} .. {}", e.p, b.low, b.high);
+    walls_carry_the_gas_pressure(&s, "3D", 0.05);
 }

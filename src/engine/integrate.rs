@@ -843,18 +843,36 @@ impl<const D: usize> Simulation<D> {
     /// Uses the grid of the last evaluation; returns `None` when no particle covers `q`.
     /// With `only`, a mask over the materials, only particles of the marked materials count.
     pub fn interpolate_pressure(&self, q: &Vector<D>, only: Option<&[bool]>) -> Option<f64> {
+        self.pressure_and_cover(q, only).map(|(p, _)| p)
+    }
+
+    /// [`Simulation::interpolate_pressure`] and the material that covers the point: the one
+    /// with the largest share `sum_j V_j W_j` of the interpolation's weight.
+    pub fn pressure_and_cover(&self, q: &Vector<D>, only: Option<&[bool]>) -> Option<(f64, u16)> {
         let p = &self.particles;
         let mut num = 0.0;
         let mut den = 0.0;
+        // the weight per material (few materials: a short list)
+        let mut share: [(u16, f64); 8] = [(u16::MAX, 0.0); 8];
         self.grid.for_each_within(q, 2.0 * self.h_max, |j, _, r2| {
             let h = p.h[j];
             if r2 < 4.0 * h * h && only.is_none_or(|m| m[p.mat[j] as usize]) {
                 let w = p.m[j] / p.rho[j] * crate::physics::kernel::w::<D>(r2.sqrt(), h);
                 num += w * p.p[j];
                 den += w;
+                let mat = p.mat[j];
+                if let Some(s) = share.iter_mut().find(|s| s.0 == mat || s.0 == u16::MAX) {
+                    s.0 = mat;
+                    s.1 += w;
+                }
             }
         });
-        (den > 0.0).then(|| num / den)
+        let cover = share
+            .iter()
+            .filter(|s| s.0 != u16::MAX)
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map_or(u16::MAX, |s| s.0);
+        (den > 0.0).then(|| (num / den, cover))
     }
 
     /// Mean pressure over the real particles (the EOS is used as is).

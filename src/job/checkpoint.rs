@@ -63,6 +63,7 @@ pub struct RunState {
     pub history: Vec<([f64; 6], String, String)>,
     pub gauge_times: Vec<f64>,
     pub gauge_p: Vec<Vec<f64>>,
+    pub gauge_material: Vec<Vec<u16>>,
     /// The wall segments' sample times and records.
     pub wall_times: Vec<f64>,
     pub wall_p: Vec<Vec<f64>>,
@@ -101,6 +102,7 @@ pub(crate) fn write<const D: usize>(
                 .collect(),
             gauge_times: r.gauges.times.clone(),
             gauge_p: r.gauges.traces.iter().map(|t| t.p.clone()).collect(),
+            gauge_material: r.gauges.traces.iter().map(|t| t.material.clone()).collect(),
             wall_times: r.walls.times.clone(),
             wall_p: r.walls.traces.iter().map(|t| t.p.clone()).collect(),
             monitor: r.watch.as_ref().map(|w| w.monitor.clone()),
@@ -146,8 +148,18 @@ fn restore_run<const D: usize>(r: &mut Running<D>, st: RunState) -> Result<(), S
         return Err("the saved gauges do not match the case's".into());
     }
     r.gauges.times = st.gauge_times;
-    for (t, p) in r.gauges.traces.iter_mut().zip(st.gauge_p) {
+    if st.gauge_material.len() != r.gauges.traces.len() {
+        return Err("the saved gauges do not match the case's".into());
+    }
+    for ((t, p), m) in r
+        .gauges
+        .traces
+        .iter_mut()
+        .zip(st.gauge_p)
+        .zip(st.gauge_material)
+    {
         t.p = p;
+        t.material = m;
     }
     if st.wall_p.len() != r.walls.traces.len() {
         return Err("the saved wall segments do not match the case's".into());

@@ -148,7 +148,7 @@ fn summary<const D: usize>(
         counters: sim.counters,
         gauges: r
             .gauges
-            .summaries(case.chamber.as_ref().map(|c| c.peak_window)),
+            .summaries(case.chamber.as_ref().map(|c| c.peak_window), &r.names),
         wall_loads: r.walls.summaries(
             case.chamber.as_ref().map(|c| c.peak_window),
             case.wall_loads.average,

@@ -383,6 +383,8 @@ mod tests {
                 impulse: None,
                 positive_duration: None,
                 decay_time: None,
+                peak_material: None,
+                covered_by: Default::default(),
                 chamber: None,
             }],
             status: Status::Completed,

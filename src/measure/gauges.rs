@@ -4,6 +4,7 @@
 use crate::engine::integrate::Simulation;
 use crate::measure::summary::{finite, ChamberGauge, GaugeSummary};
 use crate::vector::Vector;
+use std::collections::BTreeMap;
 
 /// Pressure history of one gauge.
 #[derive(Debug, Clone)]
@@ -12,6 +13,10 @@ pub struct GaugeTrace {
     pub position: Vec<f64>,
     /// Pressure, Pa, at each sample time (NaN where no particle covers the point).
     pub p: Vec<f64>,
+    /// The material covering the point at each sample (its index; `u16::MAX` where none
+    /// does), as [`Simulation::pressure_and_cover`] finds it; empty for records that have
+    /// none (wall segments).
+    pub material: Vec<u16>,
 }
 
 impl GaugeTrace {
@@ -161,10 +166,14 @@ impl<const D: usize> Gauges<D> {
     pub fn new(points: Vec<(String, Vector<D>, Option<Vec<bool>>)>, sim: &Simulation<D>) -> Self {
         let traces = points
             .iter()
-            .map(|(n, x, mask)| GaugeTrace {
-                name: n.clone(),
-                position: x.to_vec(),
-                p: vec![sample(sim, x, mask.as_deref())],
+            .map(|(n, x, mask)| {
+                let (p, m) = sample_cover(sim, x, mask.as_deref());
+                GaugeTrace {
+                    name: n.clone(),
+                    position: x.to_vec(),
+                    p: vec![p],
+                    material: vec![m],
+                }
             })
             .collect();
         Gauges {
@@ -178,18 +187,36 @@ impl<const D: usize> Gauges<D> {
     pub fn sample(&mut self, sim: &Simulation<D>) {
         self.times.push(sim.t);
         for (tr, (_, x, mask)) in self.traces.iter_mut().zip(&self.points) {
-            tr.p.push(sample(sim, x, mask.as_deref()));
+            let (p, m) = sample_cover(sim, x, mask.as_deref());
+            tr.p.push(p);
+            tr.material.push(m);
         }
     }
 
     /// The gauges' part of the summary; `peak_window` is the chamber's incident-shock window
-    /// (`None` for other cases).
-    pub fn summaries(&self, peak_window: Option<f64>) -> Vec<GaugeSummary> {
+    /// (`None` for other cases); `names` are the materials' names, for what covered each
+    /// gauge.
+    pub fn summaries(&self, peak_window: Option<f64>, names: &[String]) -> Vec<GaugeSummary> {
         self.traces
             .iter()
-            .map(|g| g.summary(&self.times, peak_window))
+            .map(|g| {
+                let mut s = g.summary(&self.times, peak_window);
+                g.add_cover(&mut s, &self.times, peak_window, names);
+                s
+            })
             .collect()
     }
+}
+
+/// Pressure at `x`, Pa, interpolated over the materials in `only` (all when `None`), and
+/// the material covering the point; NaN and `u16::MAX` where no particle covers it.
+pub fn sample_cover<const D: usize>(
+    sim: &Simulation<D>,
+    x: &Vector<D>,
+    only: Option<&[bool]>,
+) -> (f64, u16) {
+    sim.pressure_and_cover(x, only)
+        .unwrap_or((f64::NAN, u16::MAX))
 }
 
 /// Pressure at `x`, Pa, interpolated over the materials in `only` (all when `None`); NaN
@@ -199,6 +226,52 @@ pub fn sample<const D: usize>(sim: &Simulation<D>, x: &Vector<D>, only: Option<&
 }
 
 impl GaugeTrace {
+    /// Adds to the summary `s` of this record what covered the gauge: the material at the
+    /// peak's sample and the fraction of the samples each material covered (`names`: the
+    /// materials' names; nothing for a record without materials).
+    pub fn add_cover(
+        &self,
+        s: &mut GaugeSummary,
+        times: &[f64],
+        peak_window: Option<f64>,
+        names: &[String],
+    ) {
+        if self.material.len() != self.p.len() || self.p.is_empty() {
+            return;
+        }
+        let name = |m: u16| {
+            names
+                .get(m as usize)
+                .cloned()
+                .unwrap_or_else(|| "none".to_string())
+        };
+        let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+        for &m in &self.material {
+            *counts.entry(name(m)).or_default() += 1;
+        }
+        let n = self.material.len() as f64;
+        s.covered_by = counts.into_iter().map(|(k, c)| (k, c as f64 / n)).collect();
+        s.peak_material = self
+            .peak_sample(times, peak_window)
+            .map(|k| name(self.material[k]));
+    }
+
+    /// The sample of the summary's peak ([`GaugeTrace::summary`]).
+    fn peak_sample(&self, times: &[f64], peak_window: Option<f64>) -> Option<usize> {
+        match peak_window {
+            Some(window) => {
+                let (ta, _) = self.incident(times, window)?;
+                let k = times.iter().position(|&x| x >= ta).unwrap_or(times.len());
+                let e = times
+                    .iter()
+                    .position(|&x| x > ta + window)
+                    .unwrap_or(times.len());
+                self.argmax(k.saturating_sub(1), e)
+            }
+            None => self.argmax(0, times.len()),
+        }
+    }
+
     /// One gauge in the summary. Chamber gauges (`peak_window` given): the incident shock's
     /// arrival and peak ([`GaugeTrace::incident`] with the chamber's `peak_window`), beside
     /// the largest pressure of the whole record (`max_p`); other cases: the record's peak
@@ -241,6 +314,8 @@ impl GaugeTrace {
                 .and(k_peak)
                 .and_then(|k| self.decay_time(times, k))
                 .and_then(finite),
+            peak_material: None,
+            covered_by: BTreeMap::new(),
             chamber: peak_window.map(|_| ChamberGauge {
                 max_p: self.peak(),
                 definition: "arrival: first time the gauge pressure reaches twice its \
@@ -296,6 +371,7 @@ mod tests {
             name: "g".into(),
             position: vec![0.0, 0.1],
             p,
+            material: Vec::new(),
         };
         (t, g)
     }
@@ -336,6 +412,7 @@ mod tests {
             name: "g".into(),
             position: vec![1.0],
             p,
+            material: Vec::new(),
         };
         let exact = pk * tp / std::f64::consts::E;
         let i = g.positive_impulse(&t).unwrap();
@@ -392,6 +469,7 @@ mod tests {
             name: "g".into(),
             position: vec![0.0],
             p: vec![1e5, 1.5e5, 1.9e5],
+            material: Vec::new(),
         };
         assert!(g.incident(&t, 1e-4).is_none());
     }

@@ -294,6 +294,13 @@ pub struct GaugeSummary {
     /// of it ([`crate::measure::gauges::GaugeTrace::decay_time`]).
     #[serde(default)]
     pub decay_time: Option<f64>,
+    /// The material that covered the gauge at the peak's sample (the one with the largest
+    /// share of the interpolation's weight), and the fraction of the samples that each
+    /// material covered (`none`: no particle did).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_material: Option<String>,
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub covered_by: BTreeMap<String, f64>,
     /// Chamber gauges: the whole record's largest pressure and the definition used.
     #[serde(flatten)]
     pub chamber: Option<ChamberGauge>,
@@ -517,6 +524,8 @@ mod tests {
             impulse: (!chamber).then_some(3.5),
             positive_duration: None,
             decay_time: Some(2e-5),
+            peak_material: None,
+            covered_by: Default::default(),
             chamber: chamber.then(|| ChamberGauge {
                 max_p: f64::NAN,
                 definition: "d".into(),

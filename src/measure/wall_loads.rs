@@ -169,6 +169,7 @@ impl<const D: usize> WallLoads<D> {
                     name,
                     position: centre.to_vec(),
                     p: Vec::new(),
+                    material: Vec::new(),
                 });
             }
         }

@@ -213,11 +213,8 @@ impl ChamberSpec {
                 name: n.to_string(),
                 // in 3D in the plane z = 0: on the axis and the face diagonal
                 position: (0..d).map(|k| x.get(k).copied().unwrap_or(0.0)).collect(),
-                materials: if self.gauge_products {
-                    vec![self.gas.clone(), self.explosive.clone()]
-                } else {
-                    vec![self.gas.clone()]
-                },
+                // whatever covers the gauge: air, products or water (issue 16)
+                materials: Vec::new(),
             })
             .collect();
         Expanded {

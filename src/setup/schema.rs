@@ -234,9 +234,9 @@ pub struct Gauge {
     pub position: Vec<f64>,
     /// Materials the gauge sees (names of `[materials]`; empty = all): the gauge reads the
     /// Shepard interpolation `p(x) = sum_j V_j p_j W_j / sum_j V_j W_j` over particles of
-    /// these materials only. The chamber's gauges see the chamber gas (air) only: an air
-    /// blast gauge, blind to water spray and to the few unexpanded products particles
-    /// (see README, Confined chamber) passing over it.
+    /// these materials only. By default (and in the chamber) a gauge reads whatever covers
+    /// it, as a transducer would: air, products or water, the covering material recorded
+    /// beside it (`peak_material`, `covered_by` in `summary.json`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub materials: Vec<String>,
 }
@@ -312,15 +312,6 @@ pub struct ChamberSpec {
     /// charge surface), so that a products particle is not ~1330 times heavier than the
     /// air particles it expands among (1 = the paper's layout).
     pub charge_refine: usize,
-    /// Whether the gauges read the detonation products as well as the chamber gas for the
-    /// peaks and arrivals (default false: the chamber gas only, and a gauge covered by
-    /// products reads nothing, NaN; the settling test reads the gas mixture either way,
-    /// `equilibrium.reads`). With the paper's masses and the default
-    /// hybrid density a few heavy products particles stay compressed at kbar pressures, and
-    /// a gauge they pass would read them, not the gas. With `scheme.density =
-    /// "gas_number"` the products expand and fill the region around the axis, and `true`
-    /// reads them.
-    pub gauge_products: bool,
 }
 
 /// How the charge is initiated.
@@ -349,7 +340,6 @@ impl Default for ChamberSpec {
             walls: FaceKind::Wall,
             peak_window: 1.0e-4,
             charge_refine: 1,
-            gauge_products: false,
         }
     }
 }

@@ -84,22 +84,19 @@ fn chamber_case_checks_its_keys() {
 }
 
 #[test]
-fn chamber_gauges_see_the_gas_and_optionally_the_products() {
-    // the generated gauges see the chamber gas only (with gauge_products also the
-    // products, never the water)
+fn chamber_gauges_read_whatever_covers_them() {
+    // the generated gauges read every material (a transducer: air, products or water);
+    // the removed option is refused by name
     let s = chamber();
     let b = s.build::<2>(&s.parse(&[]).unwrap()).unwrap();
-    let (air, tnt) = (index(&b, "air"), index(&b, "tnt"));
+    assert_eq!(b.gauges.len(), 4);
     for (_, _, mask) in &b.gauges {
-        let mask = mask.as_ref().unwrap();
-        assert!(mask[air] && mask.iter().filter(|&&x| x).count() == 1);
+        assert!(mask.is_none(), "{mask:?}");
     }
-    let with = s.parse(&["chamber.gauge_products=true".into()]).unwrap();
-    let b = s.build::<2>(&with).unwrap();
-    for (_, _, mask) in &b.gauges {
-        let mask = mask.as_ref().unwrap();
-        assert!(mask[air] && mask[tnt] && mask.iter().filter(|&&x| x).count() == 2);
-    }
+    let e = s
+        .parse(&["chamber.gauge_products=true".into()])
+        .unwrap_err();
+    assert!(e.to_string().contains("gauge_products"), "{e}");
 }
 
 #[test]
