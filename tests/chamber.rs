@@ -22,9 +22,37 @@ const CELLS: usize = 40;
 /// bar against 57 bar without water; `blastsph paper` runs them at 100 x 100).
 const WATER: [f64; 2] = [1.4, 1.8];
 
+/// The paper's four gauges as air-blast gauges (they read the air only, with gaps where
+/// none covers them): the chamber's own gauges read whatever covers them, and behind the
+/// thick shields of this coarse grid that is the products that pass the shield (measured
+/// at 50 x 50: gauge A reads 0.93 / 1.38 times the no-water peak behind 1.4 / 1.8, from
+/// the products, against 0.26 / 0.07 for the air; docs/measurements.md).
+const AIR_GAUGES: &str = r#"
+[[gauges]]
+name = "A y=0.1"
+position = [0.0, 0.1]
+materials = ["air"]
+[[gauges]]
+name = "B y=0.2"
+position = [0.0, 0.2]
+materials = ["air"]
+[[gauges]]
+name = "C y=0.3"
+position = [0.0, 0.3]
+materials = ["air"]
+[[gauges]]
+name = "D x=y=0.2"
+position = [0.2, 0.2]
+materials = ["air"]
+"#;
+
 fn runs() -> (Summary, Vec<Summary>) {
     let out = std::env::temp_dir().join(format!("blastsph-chamber-test-{}", std::process::id()));
-    let src = CaseSource::resolve("chamber-contact").unwrap();
+    let builtin = CaseSource::resolve("chamber-contact").unwrap();
+    let src = CaseSource {
+        file: builtin.file.clone(),
+        text: format!("{}\n{AIR_GAUGES}", builtin.text),
+    };
     let mut points = vec![Point {
         label: "water=0".into(),
         overrides: vec![format!("chamber.cells={CELLS}"), "chamber.water=0".into()],
