@@ -13,7 +13,7 @@ use crate::setup::schema::Case;
 
 /// The files of [`write`] whose names do not depend on the run (besides `NAME.pvd`):
 /// claimed in the output folder's manifest before the first step.
-pub(crate) const FILES: [&str; 11] = [
+pub(crate) const FILES: [&str; 12] = [
     crate::job::checkpoint::FILE,
     "gauges.csv",
     "history.csv",
@@ -25,6 +25,7 @@ pub(crate) const FILES: [&str; 11] = [
     "peaks.csv",
     "snapshots.csv",
     "wall_loads.csv",
+    "wall_loads_mean.csv",
 ];
 
 /// Writes the run's files and returns its summary (also written as `summary.json`).
@@ -46,6 +47,15 @@ pub(crate) fn write<const D: usize>(
         let names: Vec<String> = w.traces.iter().map(|t| t.name.clone()).collect();
         let p: Vec<Vec<f64>> = w.traces.iter().map(|t| t.p.clone()).collect();
         files::write_gauges_csv(&out.join("wall_loads.csv"), &names, &w.times, &p)?;
+        let avg = case.wall_loads.average;
+        if avg > 0.0 {
+            // the records the summary's measures are taken from (and the figure draws)
+            let mean: Vec<Vec<f64>> = p
+                .iter()
+                .map(|q| crate::measure::wall_loads::running_mean(&w.times, q, avg))
+                .collect();
+            files::write_gauges_csv(&out.join("wall_loads_mean.csv"), &names, &w.times, &mean)?;
+        }
     }
     // the folder held none of an earlier run's files (crate::output::folder)
     let state_file = match status(r, error) {

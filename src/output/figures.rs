@@ -75,9 +75,17 @@ fn gauges_figure(dir: &Path, out: &mut Vec<PathBuf>) -> io::Result<()> {
 }
 
 /// `wall_loads.png`: the pressure on each wall against time, one panel per wall, one
-/// line per segment (labelled by its centre along the wall).
+/// line per segment (labelled by its centre along the wall): the records averaged over
+/// `[wall_loads] average` (`wall_loads_mean.csv`) where the run wrote them, else as
+/// sampled.
 fn wall_loads_figure(dir: &Path, out: &mut Vec<PathBuf>) -> io::Result<()> {
-    let f = dir.join("wall_loads.csv");
+    let mean = dir.join("wall_loads_mean.csv");
+    let averaged = mean.exists();
+    let f = if averaged {
+        mean
+    } else {
+        dir.join("wall_loads.csv")
+    };
     if !f.exists() {
         return Ok(());
     }
@@ -97,8 +105,9 @@ fn wall_loads_figure(dir: &Path, out: &mut Vec<PathBuf>) -> io::Result<()> {
     let panels: Vec<Plot> = walls
         .iter()
         .map(|(face, cols)| {
+            let what = if averaged { " (running mean)" } else { "" };
             let mut plot = Plot::new(
-                format!("Load on the wall {face} by segment"),
+                format!("Load on the wall {face} by segment{what}"),
                 "time t (s)",
                 "wall pressure p (Pa)",
             );
