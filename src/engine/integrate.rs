@@ -847,7 +847,8 @@ impl<const D: usize> Simulation<D> {
     }
 
     /// [`Simulation::interpolate_pressure`] and the material that covers the point: the one
-    /// with the largest share `sum_j V_j W_j` of the interpolation's weight.
+    /// with the largest share `sum_j V_j W_j` of the interpolation's weight (among the first
+    /// eight materials found around the point; every material enters the pressure).
     pub fn pressure_and_cover(&self, q: &Vector<D>, only: Option<&[bool]>) -> Option<(f64, u16)> {
         let p = &self.particles;
         let mut num = 0.0;
