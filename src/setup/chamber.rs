@@ -112,6 +112,15 @@ impl ChamberSpec {
                 ),
             ));
         }
+        if !(1..=16).contains(&self.shield_refine) {
+            return Err((
+                "chamber.shield_refine",
+                format!(
+                    "expected 1 to 16 particles per shield cell and axis, got {}",
+                    self.shield_refine
+                ),
+            ));
+        }
         if !(1..=16).contains(&self.charge_refine) {
             return Err((
                 "chamber.charge_refine",
@@ -204,7 +213,24 @@ impl ChamberSpec {
             regions.push(region("gap", &self.gas, self.gap_edge()));
         }
         if self.water > 0.0 {
-            regions.push(region("shield", &self.shield, self.shield_edge()));
+            let mut shield = region("shield", &self.shield, self.shield_edge());
+            if self.shield_refine > 1 {
+                // the refined progression, with edges on the charge, the gap and the
+                // shield surfaces (the charge region, earlier, keeps its own cells)
+                let k = self.shield_refine as f64;
+                let mut breaks = vec![self.charge];
+                if self.gap > 0.0 {
+                    breaks.push(self.gap_edge());
+                }
+                breaks.push(self.shield_edge());
+                shield.layout = Layout::Stretched {
+                    origin: vec![0.0; d],
+                    spacing: self.first_cell() / k,
+                    factor: self.factor.powf(1.0 / k),
+                    breaks,
+                };
+            }
+            regions.push(shield);
         }
         regions.push(region("chamber air", &self.gas, l));
         let gauges = PAPER_GAUGES

@@ -312,6 +312,11 @@ pub struct ChamberSpec {
     /// charge surface), so that a products particle is not ~1330 times heavier than the
     /// air particles it expands among (1 = the paper's layout).
     pub charge_refine: usize,
+    /// Beyond the paper: each water-shield cell split into `shield_refine` per axis in the
+    /// same way (a progression ending on the charge and the shield surfaces), so that the
+    /// shield is not a layer of a few water particles several times larger than the
+    /// products particles beside it (1 = the paper's layout).
+    pub shield_refine: usize,
 }
 
 /// How the charge is initiated.
@@ -340,6 +345,7 @@ impl Default for ChamberSpec {
             walls: FaceKind::Wall,
             peak_window: 1.0e-4,
             charge_refine: 1,
+            shield_refine: 1,
         }
     }
 }

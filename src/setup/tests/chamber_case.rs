@@ -54,6 +54,54 @@ fn chamber_case_generates_exact_layers() {
     }
 }
 
+/// The refined shield (`chamber.shield_refine`): its water mass and the products' and the
+/// air's stay those of the layer geometry (every interface on a cell edge of both grids),
+/// with a contact shield and behind a gap, and it has about `k^2` times the water
+/// particles of the unrefined shield (at least 3/4 of it: the progressions round to whole
+/// cells differently; shield 1.8 at 50 x 50: 1056 against 72).
+#[test]
+fn a_refined_shield_keeps_the_layer_masses() {
+    let s = chamber();
+    for (gap, w) in [(0.0, 1.0), (0.0, 1.8), (1.0, 2.0)] {
+        let count = |k: usize| {
+            let c = s
+                .parse(&[
+                    "chamber.cells=50".into(),
+                    format!("chamber.gap={gap}"),
+                    format!("chamber.water={w}"),
+                    format!("chamber.shield_refine={k}"),
+                ])
+                .unwrap();
+            let b = s.build::<2>(&c).unwrap();
+            let m = b.sim.mass_by_material();
+            let names: Vec<&str> = b.sim.materials.iter().map(|m| m.name.as_str()).collect();
+            let mass = |n: &str| m[names.iter().position(|&x| x == n).unwrap()];
+            let a = 0.025;
+            let (inner, edge) = (a * (1.0 + gap), a * (1.0 + gap + w));
+            assert!((mass("tnt") - 1630.0 * a * a).abs() < 1e-12);
+            let water = 1000.0 * (edge * edge - inner * inner);
+            assert!(
+                (mass("water") - water).abs() < 1e-12 * water,
+                "gap {gap} water {w} refine {k}: {} vs {water}",
+                mass("water")
+            );
+            assert!((mass("air") - (0.25 - edge * edge + inner * inner - a * a)).abs() < 1e-12);
+            let water_id = index(&b, "water") as u16;
+            b.sim.particles.mat[..b.sim.particles.n_real]
+                .iter()
+                .filter(|&&m| m == water_id)
+                .count()
+        };
+        let (n1, n4) = (count(1), count(4));
+        assert!(
+            4 * n4 >= 3 * 16 * n1,
+            "gap {gap} water {w}: {n4} water particles vs {n1}"
+        );
+    }
+    let e = s.parse(&["chamber.shield_refine=0".into()]).unwrap_err();
+    assert_eq!(e.key, "chamber.shield_refine", "{e}");
+}
+
 #[test]
 fn chamber_case_checks_its_keys() {
     let s = chamber();
