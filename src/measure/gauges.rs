@@ -252,23 +252,32 @@ impl GaugeTrace {
         let n = self.material.len() as f64;
         s.covered_by = counts.into_iter().map(|(k, c)| (k, c as f64 / n)).collect();
         s.peak_material = self
-            .peak_sample(times, peak_window)
+            .arrival_and_peak(times, peak_window)
+            .1
             .map(|k| name(self.material[k]));
     }
 
-    /// The sample of the summary's peak ([`GaugeTrace::summary`]).
-    fn peak_sample(&self, times: &[f64], peak_window: Option<f64>) -> Option<usize> {
+    /// The summary's arrival and the sample of its peak ([`GaugeTrace::summary`]): with a
+    /// chamber's `peak_window`, the incident shock's arrival and the largest sample within
+    /// the window after it; else the half-rise arrival and the record's largest sample.
+    fn arrival_and_peak(
+        &self,
+        times: &[f64],
+        peak_window: Option<f64>,
+    ) -> (Option<f64>, Option<usize>) {
         match peak_window {
-            Some(window) => {
-                let (ta, _) = self.incident(times, window)?;
-                let k = times.iter().position(|&x| x >= ta).unwrap_or(times.len());
-                let e = times
-                    .iter()
-                    .position(|&x| x > ta + window)
-                    .unwrap_or(times.len());
-                self.argmax(k.saturating_sub(1), e)
-            }
-            None => self.argmax(0, times.len()),
+            Some(window) => match self.incident(times, window) {
+                Some((ta, _)) => {
+                    let k = times.iter().position(|&x| x >= ta).unwrap_or(times.len());
+                    let e = times
+                        .iter()
+                        .position(|&x| x > ta + window)
+                        .unwrap_or(times.len());
+                    (Some(ta), self.argmax(k.saturating_sub(1), e))
+                }
+                None => (None, None),
+            },
+            None => (self.arrival(times), self.argmax(0, times.len())),
         }
     }
 
@@ -278,22 +287,7 @@ impl GaugeTrace {
     /// and the half-rise arrival ([`GaugeTrace::arrival`]).
     pub fn summary(&self, times: &[f64], peak_window: Option<f64>) -> GaugeSummary {
         let p0 = self.p.iter().copied().find(|x| x.is_finite());
-        // the arrival, and the samples within which the peak is sought
-        let (arrival, range) = match peak_window {
-            Some(window) => match self.incident(times, window) {
-                Some((ta, _)) => {
-                    let k = times.iter().position(|&x| x >= ta).unwrap_or(times.len());
-                    let e = times
-                        .iter()
-                        .position(|&x| x > ta + window)
-                        .unwrap_or(times.len());
-                    (Some(ta), Some((k.saturating_sub(1), e)))
-                }
-                None => (None, None),
-            },
-            None => (self.arrival(times), Some((0, times.len()))),
-        };
-        let k_peak = range.and_then(|(a, b)| self.argmax(a, b));
+        let (arrival, k_peak) = self.arrival_and_peak(times, peak_window);
         let peak = k_peak.map(|k| self.p[k]);
         let phase = arrival.and_then(|ta| self.positive_phase(times, ta));
         GaugeSummary {
