@@ -18,6 +18,7 @@
 
 use crate::engine::boundary::{self, Plane, WallRepulsion};
 use crate::engine::neighbors::{self, Candidates, Grid, NeighbourList};
+use crate::engine::ordering;
 use crate::engine::particles::Particles;
 use crate::engine::smoothing::{self, SmoothingMode, SmoothingParams};
 use crate::engine::timebins::TimeBins;
@@ -703,6 +704,9 @@ impl<const D: usize> Simulation<D> {
         }
         self.wall_work += wall_work;
         self.finish_drift(dt, self.t + dt)?;
+        if D > 1 && self.step % ordering::REORDER_EVERY == 0 {
+            self.reorder();
+        }
         self.timing.step_s += lap.lap();
         self.evaluate();
         lap.lap();
@@ -710,6 +714,40 @@ impl<const D: usize> Simulation<D> {
         self.check()?;
         self.timing.step_s += lap.lap();
         Ok(dt)
+    }
+
+    /// Sorts the real particles along the Morton curve of the cells of the neighbour grid
+    /// ([`ordering`]), between the drift and the evaluation of a step of one global step,
+    /// where the only state that spans the two is the particles, their half-step values,
+    /// `h` at the step's start, the drift's wall force and the limiting particle: all
+    /// permuted with them. The ghosts are dropped (the evaluation rebuilds them).
+    fn reorder(&mut self) {
+        let n = self.particles.n_real;
+        let cell = 0.5 * neighbors::cell_size(&self.particles.h[..n]);
+        let order = ordering::morton_order(&self.particles.x[..n], cell);
+        if order.iter().enumerate().all(|(k, &i)| k == i) {
+            return;
+        }
+        self.particles.permute_real(&order);
+        for v in [
+            &mut self.rho_half,
+            &mut self.e_half,
+            &mut self.h_old,
+            &mut self.r0,
+        ] {
+            ordering::permute(v, &order);
+        }
+        ordering::permute(&mut self.v_half, &order);
+        ordering::permute(&mut self.drift_wall_dv, &order);
+        if self.dt_limiter.0 < n {
+            // its new place
+            self.dt_limiter.0 = order
+                .iter()
+                .position(|&i| i == self.dt_limiter.0)
+                .unwrap_or(0);
+        }
+        self.evaluated = false;
+        self.cands_valid = false;
     }
 
     /// The closing half kick of the real particles `i` with `half(i) = Some(dt_i / 2)`:

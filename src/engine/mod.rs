@@ -5,7 +5,8 @@
 //! two kinds of virtual particles: [`boundary`]), the adaptive smoothing length
 //! ([`smoothing`]) and the leapfrog integrator
 //! ([`integrate`]), which is the only place that advances time, with its step control
-//! ([`step_control`]) and its quasi-1D bookkeeping ([`geometry`]).
+//! ([`step_control`]), its quasi-1D bookkeeping ([`geometry`]) and the particles' order in
+//! memory ([`ordering`]).
 //!
 //! May use: [`crate::physics`] and [`crate::vector`]. Never setup, measure, output, job or
 //! the command line; it reports nothing to the terminal.
@@ -14,6 +15,7 @@ pub mod boundary;
 pub mod geometry;
 pub mod integrate;
 pub mod neighbors;
+pub mod ordering;
 pub mod particles;
 pub mod smoothing;
 pub mod step_control;

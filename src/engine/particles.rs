@@ -165,6 +165,26 @@ impl<const D: usize> Particles<D> {
         self.src.truncate(n);
     }
 
+    /// Puts the real particles in the order `order` (`order[k]`: the index of the particle
+    /// that goes to place `k`, a permutation of `0..n_real`), after removing the ghosts
+    /// (their sources' indices would be stale; the next evaluation rebuilds them).
+    pub fn permute_real(&mut self, order: &[usize]) {
+        use crate::engine::ordering::permute;
+        debug_assert_eq!(order.len(), self.n_real);
+        self.clear_ghosts();
+        permute(&mut self.x, order);
+        permute(&mut self.v, order);
+        permute(&mut self.m, order);
+        permute(&mut self.rho, order);
+        permute(&mut self.e, order);
+        permute(&mut self.h, order);
+        permute(&mut self.p, order);
+        permute(&mut self.c, order);
+        permute(&mut self.mat, order);
+        permute(&mut self.id, order);
+        permute(&mut self.t_burn, order);
+    }
+
     /// Appends a ghost: a copy of particle `i` at position `x` with velocity `v`.
     pub fn push_ghost(&mut self, i: usize, x: Vector<D>, v: Vector<D>) {
         let src = if i < self.n_real {
