@@ -704,7 +704,7 @@ impl<const D: usize> Simulation<D> {
         }
         self.wall_work += wall_work;
         self.finish_drift(dt, self.t + dt)?;
-        if D > 1 && self.step % ordering::REORDER_EVERY == 0 {
+        if D > 1 && self.step.is_multiple_of(ordering::REORDER_EVERY) {
             self.reorder();
         }
         self.timing.step_s += lap.lap();
