@@ -373,6 +373,44 @@ fn fill_chunks<T: Send + Clone>(
     });
 }
 
+/// [`fill_chunks`] for a [`NeighbourList`]: `push(i, items, d2)` appends the entries of
+/// particle `i` with their squared distances, which are turned into distances (in
+/// `dist`, the same places as the entries).
+fn fill_list(
+    chunks: &mut Vec<Chunk<u32>>,
+    dist: &mut Vec<Vec<f64>>,
+    n: usize,
+    push: impl Fn(usize, &mut Vec<u32>, &mut Vec<f64>) + Sync,
+) {
+    use rayon::prelude::*;
+    let nc = n.div_ceil(CHUNK);
+    chunks.resize(
+        nc,
+        Chunk {
+            off: Vec::new(),
+            items: Vec::new(),
+        },
+    );
+    dist.resize(nc, Vec::new());
+    chunks
+        .par_iter_mut()
+        .zip(dist.par_iter_mut())
+        .enumerate()
+        .for_each(|(c, (ch, d))| {
+            ch.off.clear();
+            ch.items.clear();
+            d.clear();
+            ch.off.push(0);
+            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                push(i, &mut ch.items, d);
+                ch.off.push(ch.items.len() as u32);
+            }
+            for r in d.iter_mut() {
+                *r = r.sqrt();
+            }
+        });
+}
+
 /// The entries of particle `i` in `chunks`.
 #[inline(always)]
 fn entries<T>(chunks: &[Chunk<T>], i: usize) -> &[T] {
@@ -459,13 +497,18 @@ impl Candidates {
 #[derive(Debug, Clone, Default)]
 pub struct NeighbourList {
     chunks: Vec<Chunk<u32>>,
+    /// The distance `r_ij` (m) of each entry of `chunks`, in the same places: the root of
+    /// the squared distance the gather computed, `(x_i - x_j)^2` summed over the axes in
+    /// order, which is what every pair loop computed again before (so that reading it
+    /// here changes no bit).
+    dist: Vec<Vec<f64>>,
     /// Whether each real particle has a list in this step.
     listed: Vec<bool>,
     /// Candidates of the lists built without given candidates (radius `2 h_i`).
     own: Candidates,
     /// Per grid cell, the smallest gather radius of the real particles in it.
     r_min: Vec<f64>,
-    extra: Vec<Vec<u32>>,
+    extra: Vec<Vec<(u32, f64)>>,
     pairs: usize,
 }
 
@@ -474,6 +517,15 @@ impl NeighbourList {
     #[inline(always)]
     pub fn of(&self, i: usize) -> &[u32] {
         entries(&self.chunks, i)
+    }
+
+    /// The distances `r_ij` (m) of the neighbours of real particle `i`, in the order of
+    /// [`NeighbourList::of`].
+    #[inline(always)]
+    pub fn dist_of(&self, i: usize) -> &[f64] {
+        let k = i % CHUNK;
+        let ch = &self.chunks[i / CHUNK];
+        &self.dist[i / CHUNK][ch.off[k] as usize..ch.off[k + 1] as usize]
     }
 
     /// Number of pairs stored (each pair counted from both real sides).
@@ -499,13 +551,14 @@ impl NeighbourList {
             .iter()
             .map(|c| (c.off.capacity() + c.items.capacity()) * 4)
             .sum::<usize>()
+            + self.dist.iter().map(|d| d.capacity() * 8).sum::<usize>()
             + self.own.heap_bytes()
             + self.r_min.capacity() * 8
             + self.listed.capacity()
             + self
                 .extra
                 .iter()
-                .map(|e| e.capacity() * 4 + 24)
+                .map(|e| e.capacity() * 16 + 24)
                 .sum::<usize>()
     }
 
@@ -545,7 +598,7 @@ impl NeighbourList {
         }
         let r_min = &self.r_min;
         let n = x.len();
-        let found: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(CHUNK))
+        let found: Vec<Vec<(u32, u32, f64)>> = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
                 let mut out = Vec::new();
@@ -559,7 +612,7 @@ impl NeighbourList {
                         if m < n_real && m != j && r2 < reach * reach {
                             let rm = cands.radius(m);
                             if rm > 0.0 && r2 >= rm * rm {
-                                out.push((m as u32, j as u32));
+                                out.push((m as u32, j as u32, r2));
                             }
                         }
                     };
@@ -577,13 +630,14 @@ impl NeighbourList {
             .collect();
         self.extra.resize(n_real, Vec::new());
         self.extra.iter_mut().for_each(|e| e.clear());
-        for (m, j) in found.into_iter().flatten() {
-            self.extra[m as usize].push(j);
+        for (m, j, r2) in found.into_iter().flatten() {
+            self.extra[m as usize].push((j, r2));
         }
         self.listed.clear();
         self.listed.extend((0..n_real).map(|i| cands.active(i)));
         let extra = &self.extra;
-        fill_chunks(&mut self.chunks, n_real, |i, items| {
+        // the entries with their squared distances, then the roots in one pass
+        fill_list(&mut self.chunks, &mut self.dist, n_real, |i, items, d2| {
             let hi = h[i];
             let c = cands.of(i);
             if D == 1 {
@@ -591,21 +645,27 @@ impl NeighbourList {
                     let hm = hi.max(h[j as usize]);
                     if j as usize != i && r2 < 4.0 * hm * hm {
                         items.push(j);
+                        d2.push(r2);
                     }
                 }
-                items.extend_from_slice(&extra[i]);
-                return;
+            } else {
+                // branch-free filter (as in Grid::gather_into)
+                let mut len = items.len();
+                items.resize(len + c.len(), 0);
+                d2.resize(len + c.len(), 0.0);
+                for &(j, r2) in c {
+                    let hm = hi.max(h[j as usize]);
+                    items[len] = j;
+                    d2[len] = r2;
+                    len += (j as usize != i && r2 < 4.0 * hm * hm) as usize;
+                }
+                items.truncate(len);
+                d2.truncate(len);
             }
-            // branch-free filter (as in Grid::gather_into)
-            let mut len = items.len();
-            items.resize(len + c.len(), 0);
-            for &(j, r2) in c {
-                let hm = hi.max(h[j as usize]);
-                items[len] = j;
-                len += (j as usize != i && r2 < 4.0 * hm * hm) as usize;
+            for &(j, r2) in &extra[i] {
+                items.push(j);
+                d2.push(r2);
             }
-            items.truncate(len);
-            items.extend_from_slice(&extra[i]);
         });
         self.pairs = self.chunks.iter().map(|c| c.items.len()).sum();
     }

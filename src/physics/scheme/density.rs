@@ -33,12 +33,11 @@ pub fn summation_density<const D: usize>(p: &mut Particles<D>, nl: &NeighbourLis
 /// `sum_j m_j W_ij` over particle `i` itself and its neighbours of the same material.
 #[inline]
 fn same_material_sum<const D: usize>(p: &Particles<D>, nl: &NeighbourList, i: usize) -> f64 {
-    let (xi, hi, mi) = (p.x[i], p.h[i], p.mat[i]);
+    let (hi, mi) = (p.h[i], p.mat[i]);
     let mut num = p.m[i] * kernel::w::<D>(0.0, hi);
-    for &j in nl.of(i) {
+    for (&j, &r) in nl.of(i).iter().zip(nl.dist_of(i)) {
         let j = j as usize;
         if p.mat[j] == mi {
-            let r = crate::vector::norm2(&crate::vector::sub(&xi, &p.x[j])).sqrt();
             num += p.m[j] * pair_w::<D>(r, hi, p.h[j]);
         }
     }
@@ -72,12 +71,10 @@ pub(super) fn number_density_of<const D: usize>(
     nl: &NeighbourList,
     i: usize,
 ) -> f64 {
-    let (xi, hi) = (p.x[i], p.h[i]);
+    let hi = p.h[i];
     let mut sum = kernel::w::<D>(0.0, hi);
-    for &j in nl.of(i) {
-        let j = j as usize;
-        let r = crate::vector::norm2(&crate::vector::sub(&xi, &p.x[j])).sqrt();
-        sum += pair_w::<D>(r, hi, p.h[j]);
+    for (&j, &r) in nl.of(i).iter().zip(nl.dist_of(i)) {
+        sum += pair_w::<D>(r, hi, p.h[j as usize]);
     }
     p.m[i] * sum
 }

@@ -204,9 +204,12 @@ const RW: usize = 9;
 /// 1 where the density is this step's number density, else 0.
 const NUM: usize = 10;
 
+/// `M / RHO`, the planar volume, m^d (once per particle rather than once per pair side).
+const VOL: usize = 11;
+
 /// Length of a record, f64s.
 const fn stride(d: usize) -> usize {
-    2 * d + 11
+    2 * d + 12
 }
 
 /// Length of a particle's gradients: `grad p` (D), then `dv_a/dx_k` (D x D, row `a`).
@@ -248,6 +251,7 @@ fn prepare<'a, const D: usize>(
             f[P] = pressure(p, prm, k);
             f[MAT] = p.mat[k] as f64;
             f[GAS] = if prm.is_gas(p.mat[k]) { 1.0 } else { 0.0 };
+            f[VOL] = f[M] / f[RHO];
         });
     weight_densities(p, nl, number, rec);
     gradients(p, nl, prm, rec, grads, geo_out);
@@ -271,16 +275,11 @@ struct PairGeo {
     g: f64,
 }
 
-/// The geometry of the pair of records `ri`, `rj`, and `x_i - x_j`.
+/// The geometry of the pair of records `ri`, `rj` at the distance `r` (of the neighbour
+/// list), and `x_i - x_j`.
 #[inline(always)]
-fn pair_geo<const D: usize>(ri: &[f64], rj: &[f64]) -> (PairGeo, [f64; D]) {
-    let mut dx = [0.0; D];
-    let mut r2 = 0.0;
-    for k in 0..D {
-        dx[k] = ri[k] - rj[k];
-        r2 += dx[k] * dx[k];
-    }
-    let r = r2.sqrt();
+fn pair_geo<const D: usize>(ri: &[f64], rj: &[f64], r: f64) -> (PairGeo, [f64; D]) {
+    let dx: [f64; D] = std::array::from_fn(|k| ri[k] - rj[k]);
     let inv_r = 1.0 / r;
     let (fi, fj) = (&ri[2 * D..], &rj[2 * D..]);
     let g = grad_pair_core::<D>(r, inv_r, (fi[H], fi[IH]), (fj[H], fj[IH]));
@@ -292,18 +291,18 @@ thread_local! {
     static PAIR_GEOS: std::cell::RefCell<Vec<PairGeo>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// Calls `f(i, j)` for every pair evaluated once: each real particle `i` with each `j` of
+/// Calls `f(i, j, r_ij)` for every pair evaluated once: each real particle `i` with each `j` of
 /// its list except the real ones of lower index (whose list holds `i`: the lists are
 /// symmetric between real particles), in index order.
 #[inline(always)]
-fn for_each_pair(nl: &NeighbourList, n_real: usize, mut f: impl FnMut(usize, usize)) {
+fn for_each_pair(nl: &NeighbourList, n_real: usize, mut f: impl FnMut(usize, usize, f64)) {
     for i in 0..n_real {
-        for &j in nl.of(i) {
+        for (&j, &r) in nl.of(i).iter().zip(nl.dist_of(i)) {
             let j = j as usize;
             if j < n_real && j < i {
                 continue; // evaluated from j
             }
-            f(i, j);
+            f(i, j, r);
         }
     }
 }
@@ -334,10 +333,10 @@ fn gradients<const D: usize>(
     // also hold where the kernel is cut by an interface or a free surface
     let mut mm = vec![[[0.0; D]; D]; if limited { n } else { 0 }];
     geo.clear();
-    for_each_pair(nl, n, |i, j| {
+    for_each_pair(nl, n, |i, j, r| {
         let ri = &rec[i * s..(i + 1) * s];
         let rj = &rec[j * s..(j + 1) * s];
-        let (pg, dx) = pair_geo::<D>(ri, rj);
+        let (pg, dx) = pair_geo::<D>(ri, rj, r);
         geo.push(pg);
         let (fi, fj) = (&ri[2 * D..], &rj[2 * D..]);
         if !limited || fj[MAT] != fi[MAT] || pg.r == 0.0 {
@@ -346,7 +345,7 @@ fn gradients<const D: usize>(
         let dp = fj[P] - fi[P];
         let dv: [f64; D] = std::array::from_fn(|a| rj[D + a] - ri[D + a]);
         // i's terms with j's volume, then j's with i's (both signs flip)
-        let sides: [(usize, f64); 2] = [(i, fj[M] / fj[RHO] * pg.g), (j, fi[M] / fi[RHO] * pg.g)];
+        let sides: [(usize, f64); 2] = [(i, fj[VOL] * pg.g), (j, fi[VOL] * pg.g)];
         for (k, w) in sides {
             if k >= n {
                 break; // a ghost or fixed partner: its gradient is not summed
@@ -506,19 +505,20 @@ pub fn compute_rates<const D: usize>(
     let n = p.n_real;
     let mut sums = vec![Sums::<D>::default(); n];
     let mut k = 0;
-    for_each_pair(nl, n, |i, j| {
+    for_each_pair(nl, n, |i, j, _| {
         let pg = &pair_geos[k];
         k += 1;
         let Some(t) = pair_terms::<D>(i, j, pg, rec, grads, prm) else {
             return;
         };
-        let (mi, mj) = (
-            rec[i * stride(D) + 2 * D + M],
-            rec[j * stride(D) + 2 * D + M],
+        let (fi, fj) = (
+            &rec[i * stride(D) + 2 * D..(i + 1) * stride(D)],
+            &rec[j * stride(D) + 2 * D..(j + 1) * stride(D)],
         );
-        sums[i].add(&t, mj, t.rho_j, 1.0);
+        let (mi, mj) = (fi[M], fj[M]);
+        sums[i].add(&t, mj, fj[VOL], 1.0);
         if j < n {
-            sums[j].add(&t, mi, t.rho_i, -1.0);
+            sums[j].add(&t, mi, fi[VOL], -1.0);
         } else if j >= p.n_fixed_end {
             // a ghost: its push is also the mirror face's (the wall load)
             let f = mj * t.w * t.ps;
@@ -636,9 +636,6 @@ struct PairTerms<const D: usize> {
     approach: f64,
     /// `|v_i - v_j|^2`, m^2/s^2.
     v2: f64,
-    /// Planar densities of `i` and `j`, kg/m^3.
-    rho_i: f64,
-    rho_j: f64,
 }
 
 /// The terms of the pair `i, j`, or `None` for two particles at one point.
@@ -754,8 +751,6 @@ fn pair_terms<const D: usize>(
         dj: us - uj,
         approach: ui - uj,
         v2,
-        rho_i: fi[RHO],
-        rho_j: fj[RHO],
     })
 }
 
@@ -796,10 +791,11 @@ impl<const D: usize> Default for Sums<D> {
 }
 
 impl<const D: usize> Sums<D> {
-    /// Adds the pair `t` with the partner's mass `m` and planar density `rho`; `side` is
-    /// 1 for the particle the terms were computed from (`i`), -1 for its partner (`j`).
+    /// Adds the pair `t` with the partner's mass `m` and planar volume `vol = m/rho`;
+    /// `side` is 1 for the particle the terms were computed from (`i`), -1 for its
+    /// partner (`j`).
     #[inline(always)]
-    fn add(&mut self, t: &PairTerms<D>, m: f64, rho: f64, side: f64) {
+    fn add(&mut self, t: &PairTerms<D>, m: f64, vol: f64, side: f64) {
         let w = m * t.w;
         let f = w * t.ps;
         // the axis from the particle to its partner is `side e`
@@ -809,7 +805,7 @@ impl<const D: usize> Sums<D> {
         let du = if side > 0.0 { t.di } else { t.dj };
         self.de += f * du;
         self.rho += w * du;
-        self.div += m / rho * t.gw * t.approach;
+        self.div += vol * t.gw * t.approach;
         if t.approach > self.mu_max {
             self.mu_max = t.approach;
         }
