@@ -742,8 +742,33 @@ mod tests {
         Ok(())
     }
 
+    /// Every entry's stored distance is the root of its squared distance summed axis by
+    /// axis, bit for bit (the pair loops read it instead of computing it again), also for
+    /// the pairs found from the larger partner's side (smoothing lengths that differ by up
+    /// to 24 times).
+    fn distances_are_exact<const D: usize>(pts: &[(Vec<f64>, f64)]) -> Result<(), TestCaseError> {
+        let (x, h) = cloud::<D>(pts);
+        let grid = Grid::build(&x, cell_size(&h));
+        let mut nl = NeighbourList::default();
+        nl.rebuild(&grid, &x, &h, x.len());
+        for i in 0..x.len() {
+            prop_assert_eq!(nl.of(i).len(), nl.dist_of(i).len());
+            for (&j, &r) in nl.of(i).iter().zip(nl.dist_of(i)) {
+                let d = crate::vector::sub(&x[i], &x[j as usize]);
+                prop_assert_eq!(r.to_bits(), crate::vector::norm2(&d).sqrt().to_bits());
+            }
+        }
+        Ok(())
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(40))]
+        #[test]
+        fn list_distances_are_exact(pts in strategy()) {
+            distances_are_exact::<1>(&pts)?;
+            distances_are_exact::<2>(&pts)?;
+            distances_are_exact::<3>(&pts)?;
+        }
         #[test]
         fn gather_into_equals_the_scan(pts in strategy()) {
             gather_equals_scan::<1>(&pts)?;

@@ -844,7 +844,7 @@ mod tests {
     use crate::engine::neighbors::Grid;
     use crate::engine::particles::Seed;
     use crate::exact::riemann::{Primitive, RiemannProblem};
-    use crate::vector::dot;
+    use crate::vector::{dot, sub};
 
     /// The acoustic state of two equal states is that state; swapping the sides mirrors it;
     /// for a weak wave it is the exact Riemann solution to second order in the amplitude.
@@ -1016,7 +1016,7 @@ mod tests {
             let (rec, grads) = prepare(&p, &nl, &prm, None, &[], &mut buf, &mut geo);
             let s = stride(3);
             let mut k = 0;
-            for_each_pair(&nl, p.n_real, |i, j| {
+            for_each_pair(&nl, p.n_real, |i, j, _| {
                 let pg = &geo[k];
                 k += 1;
                 let Some(t) = pair_terms::<3>(i, j, pg, rec, grads, &prm) else {
@@ -1160,9 +1160,10 @@ mod tests {
                     let j = j as usize;
                     let st = stride(3);
                     let (ri, rj) = (&rec[i * st..(i + 1) * st], &rec[j * st..(j + 1) * st]);
-                    let (pg, _) = pair_geo::<3>(ri, rj);
+                    let r = dot(&sub(&p.x[i], &p.x[j]), &sub(&p.x[i], &p.x[j])).sqrt();
+                    let (pg, _) = pair_geo::<3>(ri, rj, r);
                     if let Some(t) = pair_terms::<3>(i, j, &pg, rec, grads, prm) {
-                        s.add(&t, p.m[j], t.rho_j, 1.0);
+                        s.add(&t, p.m[j], p.m[j] / p.rho[j], 1.0);
                     }
                 }
                 let want = s.rates(i, &p, None);
