@@ -219,8 +219,8 @@ const fn grad_stride(d: usize) -> usize {
 
 /// Packs every particle's record ([`stride`]; the weight fields by [`weight_densities`])
 /// into `buf`, and its gradients ([`gradients`]) after them, with the geometry of every
-/// pair evaluated once ([`PairGeo`], in the order of [`for_each_pair`]) in `geo`, and
-/// returns the records and the gradients.
+/// pair evaluated once ([`PairGeo`], per block of [`blocked_pairs`] in the order of its
+/// pairs) in `geo_out`, and returns the records and the gradients.
 fn prepare<'a, const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
@@ -228,7 +228,7 @@ fn prepare<'a, const D: usize>(
     geo: Option<&GeoFactors>,
     number: &[(f64, bool)],
     buf: &'a mut Vec<f64>,
-    geo_out: &mut Vec<PairGeo>,
+    geo_out: &mut Vec<Vec<PairGeo>>,
 ) -> (&'a [f64], &'a [f64]) {
     let s = stride(D);
     let n = p.len();
@@ -288,13 +288,13 @@ fn pair_geo<const D: usize>(ri: &[f64], rj: &[f64], r: f64) -> (PairGeo, [f64; D
 
 thread_local! {
     /// The buffer of [`PairGeo`]s of [`compute_rates`], kept between calls.
-    static PAIR_GEOS: std::cell::RefCell<Vec<PairGeo>> = const { std::cell::RefCell::new(Vec::new()) };
+    static PAIR_GEOS: std::cell::RefCell<Vec<Vec<PairGeo>>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
-/// Calls `f(i, j, r_ij)` for every pair evaluated once: each real particle `i` with each `j` of
-/// its list except the real ones of lower index (whose list holds `i`: the lists are
-/// symmetric between real particles), in index order.
+/// Calls `f(i, j, r_ij)` for every pair evaluated once, in index order: the serial form of
+/// [`blocked_pairs`], for the tests.
 #[inline(always)]
+#[cfg(test)]
 fn for_each_pair(nl: &NeighbourList, n_real: usize, mut f: impl FnMut(usize, usize, f64)) {
     for i in 0..n_real {
         for (&j, &r) in nl.of(i).iter().zip(nl.dist_of(i)) {
@@ -307,23 +307,145 @@ fn for_each_pair(nl: &NeighbourList, n_real: usize, mut f: impl FnMut(usize, usi
     }
 }
 
+/// The real particles of one block of [`blocked_pairs`]: at least 256, and at most 256
+/// blocks. A function of the number of particles only, never of the thread count.
+fn block_len(n: usize) -> usize {
+    n.div_ceil(256).max(256)
+}
+
+/// Every pair evaluated once: each real particle `i` with each `j` of its list except the
+/// real ones of lower index (whose list holds `i`: the lists are symmetric between real
+/// particles), in parallel over blocks of consecutive real particles ([`block_len`]; after the
+/// particles' Morton ordering, `engine::ordering`, a block is a compact patch of space),
+/// with sums that do not depend on the thread count.
+///
+/// `pair(ctx, i, j, r, acc_i)` evaluates the pair `i, j` at distance `r`, adds `i`'s terms
+/// to `acc_i` and returns the partner's share when `j` is real. The share goes to `acc[j]`
+/// at once when `j` is in `i`'s block, else to the block's outbox for `j`'s block; when
+/// every block is done, each block adds the shares sent to its particles, `partner(acc_j,
+/// share)`, in the order of the blocks that sent them and, within one, of the pairs. So each particle's
+/// sum runs over its pairs in an order fixed by the particle order alone. `ctx` holds one
+/// context per block (the pair geometry of that block's pairs, in order).
+#[inline(always)]
+fn blocked_pairs<S, T, C>(
+    nl: &NeighbourList,
+    n: usize,
+    acc: &mut [S],
+    ctx: &mut [C],
+    pair: impl Fn(&mut C, usize, usize, f64, &mut S) -> Option<T> + Sync,
+    partner: impl Fn(&mut S, &T) + Sync,
+) where
+    S: Send,
+    T: Send + Sync,
+    C: Send,
+{
+    let bl = block_len(n);
+    let nb = n.div_ceil(bl);
+    debug_assert_eq!(ctx.len(), nb);
+    // each block's outbox, one list per receiving block (only later blocks receive: the
+    // partner of a pair has the higher index), each in the pairs' order
+    let outboxes: Vec<Vec<Vec<(u32, T)>>> = acc[..n]
+        .par_chunks_mut(bl)
+        .zip(ctx.par_iter_mut())
+        .enumerate()
+        .map(|(b, (block, c))| {
+            let base = b * bl;
+            let end = base + block.len();
+            let mut out: Vec<Vec<(u32, T)>> = (0..nb - b).map(|_| Vec::new()).collect();
+            for i in base..end {
+                for (&j, &r) in nl.of(i).iter().zip(nl.dist_of(i)) {
+                    let j = j as usize;
+                    if j < n && j < i {
+                        continue; // evaluated from j
+                    }
+                    let Some(t) = pair(c, i, j, r, &mut block[i - base]) else {
+                        continue;
+                    };
+                    if j < end {
+                        partner(&mut block[j - base], &t);
+                    } else {
+                        out[j / bl - b].push((j as u32, t));
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    let boxes = &outboxes;
+    acc[..n]
+        .par_chunks_mut(bl)
+        .enumerate()
+        .for_each(|(b, block)| {
+            let base = b * bl;
+            for (src, o) in boxes.iter().enumerate().take(b) {
+                for (j, t) in &o[b - src] {
+                    partner(&mut block[*j as usize - base], t);
+                }
+            }
+        });
+}
+
+/// A particle's sums for its gradients ([`gradients`]): `sum_j V_j (p_j - p_i) grad_i W`,
+/// the same for each velocity component (row `a`: `dv_a`), and the moment matrix.
+#[derive(Debug, Clone, Copy)]
+struct GradSums<const D: usize> {
+    gp: [f64; D],
+    gv: [[f64; D]; D],
+    mm: [[f64; D]; D],
+}
+
+impl<const D: usize> Default for GradSums<D> {
+    fn default() -> Self {
+        GradSums {
+            gp: [0.0; D],
+            gv: [[0.0; D]; D],
+            mm: [[0.0; D]; D],
+        }
+    }
+}
+
+/// One side's terms of a pair in [`gradients`]: the partner's volume times `g`, the
+/// pair's differences of pressure and velocity and its separation `x_i - x_j` (the same
+/// from both sides: both signs flip).
+#[derive(Debug, Clone, Copy)]
+struct GradTerm<const D: usize> {
+    w: f64,
+    dp: f64,
+    dv: [f64; D],
+    dx: [f64; D],
+}
+
+impl<const D: usize> GradSums<D> {
+    #[inline(always)]
+    fn add(&mut self, t: &GradTerm<D>) {
+        let (w, dp) = (t.w, t.dp);
+        for a in 0..D {
+            self.gp[a] += w * dp * t.dx[a];
+            for b in 0..D {
+                self.mm[a][b] -= w * t.dx[a] * t.dx[b];
+                self.gv[a][b] += w * t.dv[a] * t.dx[b];
+            }
+        }
+    }
+}
+
 /// Per-particle gradients for the reconstruction, packed in `out` ([`grad_stride`] per
 /// particle), for every particle of the store (ghosts: their source's, mirrored; zero for
 /// fixed particles), over the neighbours of the same material (a reconstruction never
 /// reaches across an interface), from the records `rec` ([`prepare`]). The SPH gradient
 /// `grad f_i = sum_j (m_j/rho_j) (f_j - f_i) grad_i W_ij` (eq. (11) of the paper with the
 /// difference form, exact for constant `f`), with planar densities in quasi-1D geometry,
-/// corrected by the kernel's moment matrix. Each pair is visited once ([`for_each_pair`]),
-/// its geometry kept in `geo` for the pair loop, and its terms given to both particles
-/// (`(f_j - f_i)(x_i - x_j)` is the same from both sides); one thread, in index order, so
-/// that the sums do not depend on the thread count.
+/// corrected by the kernel's moment matrix. Each pair is visited once ([`blocked_pairs`]),
+/// its geometry kept in `geo` (one list per block, in the pairs' order) for the pair
+/// loop, and its terms given to both particles (`(f_j - f_i)(x_i - x_j)` is the same from
+/// both sides); in parallel over blocks, with sums that do not depend on the thread count.
 fn gradients<const D: usize>(
     p: &Particles<D>,
     nl: &NeighbourList,
     prm: &SchemeParams,
     rec: &[f64],
     out: &mut [f64],
-    geo: &mut Vec<PairGeo>,
+    geo: &mut Vec<Vec<PairGeo>>,
 ) {
     let (s, gs) = (stride(D), grad_stride(D));
     let n = p.n_real;
@@ -331,43 +453,53 @@ fn gradients<const D: usize>(
     // the kernel's moment matrices M = -sum_j V_j dx dx^T g (exact gradients of linear
     // fields: grad f = M^-1 sum_j V_j (f_j - f_i) grad_i W_ij, Bonet & Lok 1999), which
     // also hold where the kernel is cut by an interface or a free surface
-    let mut mm = vec![[[0.0; D]; D]; if limited { n } else { 0 }];
-    geo.clear();
-    for_each_pair(nl, n, |i, j, r| {
-        let ri = &rec[i * s..(i + 1) * s];
-        let rj = &rec[j * s..(j + 1) * s];
-        let (pg, dx) = pair_geo::<D>(ri, rj, r);
-        geo.push(pg);
-        let (fi, fj) = (&ri[2 * D..], &rj[2 * D..]);
-        if !limited || fj[MAT] != fi[MAT] || pg.r == 0.0 {
-            return;
-        }
-        let dp = fj[P] - fi[P];
-        let dv: [f64; D] = std::array::from_fn(|a| rj[D + a] - ri[D + a]);
-        // i's terms with j's volume, then j's with i's (both signs flip)
-        let sides: [(usize, f64); 2] = [(i, fj[VOL] * pg.g), (j, fi[VOL] * pg.g)];
-        for (k, w) in sides {
-            if k >= n {
-                break; // a ghost or fixed partner: its gradient is not summed
+    let mut sums = vec![GradSums::<D>::default(); n];
+    geo.resize(n.div_ceil(block_len(n)), Vec::new());
+    geo.iter_mut().for_each(Vec::clear);
+    blocked_pairs(
+        nl,
+        n,
+        &mut sums,
+        geo,
+        #[inline(always)]
+        |geo, i, j, r, own| {
+            let ri = &rec[i * s..(i + 1) * s];
+            let rj = &rec[j * s..(j + 1) * s];
+            let (pg, dx) = pair_geo::<D>(ri, rj, r);
+            geo.push(pg);
+            let (fi, fj) = (&ri[2 * D..], &rj[2 * D..]);
+            if !limited || fj[MAT] != fi[MAT] || pg.r == 0.0 {
+                return None;
             }
-            let g = &mut out[k * gs..(k + 1) * gs];
-            for a in 0..D {
-                g[a] += w * dp * dx[a];
-                for b in 0..D {
-                    mm[k][a][b] -= w * dx[a] * dx[b];
-                    g[D + a * D + b] += w * dv[a] * dx[b];
-                }
-            }
-        }
-    });
+            let dp = fj[P] - fi[P];
+            let dv: [f64; D] = std::array::from_fn(|a| rj[D + a] - ri[D + a]);
+            // i's terms with j's volume, then j's with i's (both signs flip)
+            own.add(&GradTerm {
+                w: fj[VOL] * pg.g,
+                dp,
+                dv,
+                dx,
+            });
+            // a ghost or fixed partner: its gradient is not summed
+            (j < n).then_some(GradTerm {
+                w: fi[VOL] * pg.g,
+                dp,
+                dv,
+                dx,
+            })
+        },
+        #[inline(always)]
+        |acc, t| acc.add(t),
+    );
     if !limited {
         return;
     }
     out[..n * gs]
         .par_chunks_mut(gs)
-        .zip(mm.par_iter_mut())
+        .zip(sums.par_iter_mut())
         .with_min_len(128)
-        .for_each(|(g, m)| {
+        .for_each(|(g, sm)| {
+            let m = &mut sm.mm;
             for (k, row) in m.iter_mut().enumerate() {
                 row[k] += GRADIENT_REGULARISATION;
             }
@@ -376,7 +508,7 @@ fn gradients<const D: usize>(
                     for row in 0..=D {
                         // row 0: grad p; rows 1..=D: grad v_a (each a D-vector)
                         let o = if row == 0 { 0 } else { D + (row - 1) * D };
-                        let raw: [f64; D] = std::array::from_fn(|k| g[o + k]);
+                        let raw: [f64; D] = if row == 0 { sm.gp } else { sm.gv[row - 1] };
                         for k in 0..D {
                             g[o + k] = (0..D).map(|l| inv[k][l] * raw[l]).sum();
                         }
@@ -485,9 +617,8 @@ fn pressure<const D: usize>(p: &Particles<D>, prm: &SchemeParams, k: usize) -> f
 /// Each pair of real particles is evaluated once (its terms are symmetric: the same `p*`,
 /// `u*` and weight for `i, j` and `j, i`, exactly, in floating point), from the particle of
 /// the lower index, and its terms go to both; a pair with a ghost or a fixed particle goes
-/// to the real one only. The accumulation runs in index order on one thread, so the sums
-/// are the same for any thread count (the records, weight densities and gradients before
-/// it are made in parallel). Measured on the 50 x 50 chamber without water (refined
+/// to the real one only. The pairs run in parallel over blocks of particles, with sums
+/// that are the same for any thread count ([`blocked_pairs`]). Measured on the 50 x 50 chamber without water (refined
 /// charge, to its settled state, one thread): the rates took 47 s against 138 s with every
 /// pair evaluated from both sides.
 pub fn compute_rates<const D: usize>(
@@ -504,38 +635,52 @@ pub fn compute_rates<const D: usize>(
     let (rec, grads) = prepare(p, nl, prm, geo, number, scratch, &mut pair_geos);
     let n = p.n_real;
     let mut sums = vec![Sums::<D>::default(); n];
-    let mut k = 0;
-    for_each_pair(nl, n, |i, j, _| {
-        let pg = &pair_geos[k];
-        k += 1;
-        let Some(t) = pair_terms::<D>(i, j, pg, rec, grads, prm) else {
-            return;
-        };
-        let (fi, fj) = (
-            &rec[i * stride(D) + 2 * D..(i + 1) * stride(D)],
-            &rec[j * stride(D) + 2 * D..(j + 1) * stride(D)],
-        );
-        let (mi, mj) = (fi[M], fj[M]);
-        sums[i].add(&t, mj, fj[VOL], 1.0);
-        if j < n {
-            sums[j].add(&t, mi, fi[VOL], -1.0);
-        } else if j >= p.n_fixed_end {
-            // a ghost: its push is also the mirror face's (the wall load)
-            let f = mj * t.w * t.ps;
-            super::rates::add_mirror_push(p, j, |k| -f * t.e[k], &mut sums[i].mirror);
-        }
-        if let Some(g) = geo {
-            // the pair form of the quasi-1D energy source (docs/equations.md, section 8):
-            // the pair's work on the two shells, p* u* (A_i - A_j), shared half and half,
-            // so that it cancels the pair terms' energy residual exactly
-            let da = g.area(rec[i * stride(D)]) - g.area(rec[j * stride(D)]);
-            let q = 0.5 * t.w * t.ps * t.us * da;
-            sums[i].hoop += mj * q;
-            if j < n {
-                sums[j].hoop += mi * q;
+    // per block: its pairs' geometry and the next one's place
+    let mut ctx: Vec<(&[PairGeo], usize)> = pair_geos.iter().map(|g| (&g[..], 0)).collect();
+    blocked_pairs(
+        nl,
+        n,
+        &mut sums,
+        &mut ctx,
+        #[inline(always)]
+        |(geos, k), i, j, _, own| {
+            let pg = &geos[*k];
+            *k += 1;
+            let t = pair_terms::<D>(i, j, pg, rec, grads, prm)?;
+            let (fi, fj) = (
+                &rec[i * stride(D) + 2 * D..(i + 1) * stride(D)],
+                &rec[j * stride(D) + 2 * D..(j + 1) * stride(D)],
+            );
+            let (mi, mj) = (fi[M], fj[M]);
+            own.add(&t, mj, fj[VOL], 1.0);
+            if j >= p.n_fixed_end {
+                // a ghost: its push is also the mirror face's (the wall load)
+                let f = mj * t.w * t.ps;
+                super::rates::add_mirror_push(p, j, |k| -f * t.e[k], &mut own.mirror);
             }
-        }
-    });
+            let mut hoop = 0.0;
+            if let Some(g) = geo {
+                // the pair form of the quasi-1D energy source (docs/equations.md, section
+                // 8): the pair's work on the two shells, p* u* (A_i - A_j), shared half and
+                // half, so that it cancels the pair terms' energy residual exactly
+                let da = g.area(rec[i * stride(D)]) - g.area(rec[j * stride(D)]);
+                let q = 0.5 * t.w * t.ps * t.us * da;
+                own.hoop += mj * q;
+                hoop = mi * q;
+            }
+            (j < n).then_some(Share {
+                t,
+                m: mi,
+                vol: fi[VOL],
+                hoop,
+            })
+        },
+        #[inline(always)]
+        |acc, sh| {
+            acc.add(&sh.t, sh.m, sh.vol, -1.0);
+            acc.hoop += sh.hoop;
+        },
+    );
     PAIR_GEOS.with(|b| *b.borrow_mut() = pair_geos);
     out.resize(n, Rates::default());
     for (i, (r, s)) in out.iter_mut().zip(&sums).enumerate() {
@@ -752,6 +897,16 @@ fn pair_terms<const D: usize>(
         approach: ui - uj,
         v2,
     })
+}
+
+/// A pair's terms for its partner `j` in [`compute_rates`]: the terms, `i`'s mass and
+/// planar volume, and `j`'s share of the quasi-1D pair source.
+#[derive(Debug, Clone, Copy)]
+struct Share<const D: usize> {
+    t: PairTerms<D>,
+    m: f64,
+    vol: f64,
+    hoop: f64,
 }
 
 /// A real particle's sums over its pairs, turned into its [`Rates`] at the end.
@@ -1014,6 +1169,8 @@ mod tests {
             let mut buf = Vec::new();
             let mut geo = Vec::new();
             let (rec, grads) = prepare(&p, &nl, &prm, None, &[], &mut buf, &mut geo);
+            // the blocks' pairs one after the other: the order of for_each_pair
+            let geo = geo.concat();
             let s = stride(3);
             let mut k = 0;
             for_each_pair(&nl, p.n_real, |i, j, _| {
@@ -1069,6 +1226,54 @@ mod tests {
             let mut out = Vec::new();
             compute_rates(p, &nl, &prm, None, &[], &mut Vec::new(), &mut out);
             check(limiter, &prm, &out);
+        }
+    }
+
+    /// The pair loops in blocks ([`blocked_pairs`]) give the same rates, bit for bit, on
+    /// 1, 2 and 3 threads (1200 random particles: 5 blocks, pairs across every block
+    /// boundary), and within 1e-12 those of the serial loop over the same pairs.
+    #[test]
+    fn blocked_pairs_do_not_depend_on_the_thread_count() {
+        let p = random_particles(1200, 31);
+        let nl = neighbours(&p, 2.0 * p.h.iter().cloned().fold(0.0, f64::max));
+        let prm = params_with(Limiter::VanLeer);
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut out = Vec::new();
+            pool.install(|| compute_rates(&p, &nl, &prm, None, &[], &mut Vec::new(), &mut out));
+            out
+        };
+        let bits = |r: &[Rates<3>]| -> Vec<u64> {
+            r.iter()
+                .flat_map(|x| [x.dv[0], x.dv[1], x.dv[2], x.de, x.drho].map(f64::to_bits))
+                .collect()
+        };
+        let one = run(1);
+        assert!(bits(&one) == bits(&run(2)) && bits(&one) == bits(&run(3)));
+        // the serial loop: every pair from its lower index, in index order
+        let mut buf = Vec::new();
+        let mut geo = Vec::new();
+        let (rec, grads) = prepare(&p, &nl, &prm, None, &[], &mut buf, &mut geo);
+        let geo = geo.concat();
+        let mut sums = vec![Sums::<3>::default(); p.n_real];
+        let mut k = 0;
+        let st = stride(3);
+        for_each_pair(&nl, p.n_real, |i, j, _| {
+            let pg = &geo[k];
+            k += 1;
+            if let Some(t) = pair_terms::<3>(i, j, pg, rec, grads, &prm) {
+                let (vi, vj) = (rec[i * st + 6 + VOL], rec[j * st + 6 + VOL]);
+                sums[i].add(&t, p.m[j], vj, 1.0);
+                sums[j].add(&t, p.m[i], vi, -1.0);
+            }
+        });
+        let scale = one.iter().map(|r| r.de.abs()).fold(0.0, f64::max);
+        for (i, s) in sums.iter().enumerate() {
+            let want = s.rates(i, &p, None);
+            assert!((want.de - one[i].de).abs() <= 1e-12 * scale, "particle {i}");
         }
     }
 
