@@ -704,7 +704,9 @@ impl<const D: usize> Simulation<D> {
         }
         self.wall_work += wall_work;
         self.finish_drift(dt, self.t + dt)?;
-        if D > 1 && self.step.is_multiple_of(ordering::REORDER_EVERY) {
+        // after the first step (the setup's order is row by row, region by region), then
+        // every REORDER_EVERY steps
+        if D > 1 && (self.step == 1 || self.step.is_multiple_of(ordering::REORDER_EVERY)) {
             self.reorder();
         }
         self.timing.step_s += lap.lap();
