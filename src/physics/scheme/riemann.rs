@@ -668,18 +668,10 @@ pub fn compute_rates<const D: usize>(
                 own.hoop += mj * q;
                 hoop = mi * q;
             }
-            (j < n).then_some(Share {
-                t,
-                m: mi,
-                vol: fi[VOL],
-                hoop,
-            })
+            (j < n).then(|| Share::of(&t, mi, fi[VOL], hoop))
         },
         #[inline(always)]
-        |acc, sh| {
-            acc.add(&sh.t, sh.m, sh.vol, -1.0);
-            acc.hoop += sh.hoop;
-        },
+        |acc, sh| sh.add_to(acc),
     );
     PAIR_GEOS.with(|b| *b.borrow_mut() = pair_geos);
     out.resize(n, Rates::default());
@@ -899,14 +891,63 @@ fn pair_terms<const D: usize>(
     })
 }
 
-/// A pair's terms for its partner `j` in [`compute_rates`]: the terms, `i`'s mass and
-/// planar volume, and `j`'s share of the quasi-1D pair source.
+/// A pair's terms for its partner `j` in [`compute_rates`], reduced to what `j`'s sums
+/// take (the blocks' outboxes hold one per pair across a block boundary: in 3D most
+/// pairs), each product formed as [`Sums::add`] forms it, so that the sums are the same
+/// bits as from the whole terms.
 #[derive(Debug, Clone, Copy)]
 struct Share<const D: usize> {
-    t: PairTerms<D>,
-    m: f64,
-    vol: f64,
+    /// The axis from `i` to `j`.
+    e: [f64; D],
+    /// `m_i 2 S_ij |dW/dr|`.
+    w: f64,
+    ps: f64,
+    /// `u* - u_j`.
+    dj: f64,
+    /// `(m_i/rho_i) |dW/dr| (u_i - u_j)`.
+    div: f64,
+    approach: f64,
+    v2: f64,
+    /// `j`'s share of the quasi-1D pair source.
     hoop: f64,
+}
+
+impl<const D: usize> Share<D> {
+    /// The share of the pair `t` for its partner, with `i`'s mass `m` and planar volume
+    /// `vol`.
+    #[inline(always)]
+    fn of(t: &PairTerms<D>, m: f64, vol: f64, hoop: f64) -> Self {
+        Share {
+            e: t.e,
+            w: m * t.w,
+            ps: t.ps,
+            dj: t.dj,
+            div: vol * t.gw * t.approach,
+            approach: t.approach,
+            v2: t.v2,
+            hoop,
+        }
+    }
+
+    /// Adds the share to the partner's sums: [`Sums::add`] from the partner's side.
+    #[inline(always)]
+    fn add_to(&self, acc: &mut Sums<D>) {
+        let f = self.w * self.ps;
+        for k in 0..D {
+            acc.dv[k] -= -f * self.e[k];
+        }
+        acc.de += f * self.dj;
+        acc.rho += self.w * self.dj;
+        acc.div += self.div;
+        if self.approach > acc.mu_max {
+            acc.mu_max = self.approach;
+        }
+        if self.v2 > acc.vrel2 {
+            acc.vrel2 = self.v2;
+        }
+        acc.pairs += 1;
+        acc.hoop += self.hoop;
+    }
 }
 
 /// A real particle's sums over its pairs, turned into its [`Rates`] at the end.
