@@ -704,9 +704,7 @@ impl<const D: usize> Simulation<D> {
         }
         self.wall_work += wall_work;
         self.finish_drift(dt, self.t + dt)?;
-        // after the first step (the setup's order is row by row, region by region), then
-        // every REORDER_EVERY steps
-        if D > 1 && (self.step == 1 || self.step.is_multiple_of(ordering::REORDER_EVERY)) {
+        if D > 1 && self.step.is_multiple_of(ordering::REORDER_EVERY) {
             self.reorder();
         }
         self.timing.step_s += lap.lap();

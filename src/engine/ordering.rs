@@ -6,8 +6,8 @@
 //! mixed them, those records lie far apart in memory and most reads miss the caches.
 //! Measured (2026-12-21, this machine, one thread): the 100 x 100 chamber's first 20 us
 //! took 20.0 s in the order of the setup and 27.5 s with the particles shuffled at random.
-//! The time loop ([`crate::engine::integrate`]) sorts the particles along the curve after
-//! the first step and then every [`REORDER_EVERY`] steps; the order is a function of the positions alone, so it is the
+//! The time loop ([`crate::engine::integrate`]) sorts the particles along the curve every
+//! [`REORDER_EVERY`] steps; the order is a function of the positions alone, so it is the
 //! same for any thread count, and a particle keeps its identity (`Particles::id`), by
 //! which the outputs are written.
 
