@@ -19,6 +19,16 @@ pub struct GaugeTrace {
     pub material: Vec<u16>,
 }
 
+/// How a chamber gauge finds its incident shock ([`GaugeTrace::incident`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Incident {
+    /// The window after the arrival in which the peak is taken, s (`chamber.peak_window`).
+    pub window: f64,
+    /// The ambient pressure, Pa: the arrival is at twice the larger of this and the
+    /// record's first value.
+    pub ambient: f64,
+}
+
 impl GaugeTrace {
     /// Largest pressure, Pa.
     pub fn peak(&self) -> f64 {
@@ -123,12 +133,21 @@ impl GaugeTrace {
     }
 
     /// The incident shock (chamber gauges): its arrival time, s, the first time the
-    /// pressure reaches twice its initial value (linearly interpolated between samples),
-    /// and its peak, Pa, the largest pressure within `window` s after the arrival.
-    /// `None` when the pressure never doubles.
-    pub fn incident(&self, t: &[f64], window: f64) -> Option<(f64, f64)> {
+    /// pressure reaches twice the larger of its initial value and `how.ambient` (linearly
+    /// interpolated between samples), and its peak, Pa, the largest pressure within
+    /// `how.window` s after the arrival. `None` when the pressure never reaches that level.
+    ///
+    /// The ambient matters for a gauge at or in a water shield: the water starts at 0 Pa
+    /// (the paper's state, `e = 0` at the reference density), so a gauge on its surface
+    /// starts at about half the air's pressure, and the rise to the ambient as water and
+    /// air settle took the place of the shock (measured, chamber with gap 1 and water 2,
+    /// gauge A at the water's outer surface: "arrival" at 9.8 us at 50 x 50 and 5.8 us at
+    /// 100 x 100, when the pressure reached 1 bar, while it reached 2 bar at 12.4 and
+    /// 17.9 us and 10 bar at 15.3 and 20.3 us).
+    pub fn incident(&self, t: &[f64], how: Incident) -> Option<(f64, f64)> {
+        let window = how.window;
         let p0 = *self.p.iter().find(|x| x.is_finite())?;
-        let level = 2.0 * p0;
+        let level = 2.0 * p0.max(how.ambient);
         let k = self.p.iter().position(|&x| x >= level)?;
         let ta = if k == 0 {
             t[0]
@@ -196,12 +215,22 @@ impl<const D: usize> Gauges<D> {
     /// The gauges' part of the summary; `peak_window` is the chamber's incident-shock window
     /// (`None` for other cases); `names` are the materials' names, for what covered each
     /// gauge.
+    ///
+    /// The chamber's ambient pressure for the arrival ([`Incident::ambient`]) is the largest
+    /// first reading among its gauges: a gauge in the air reads the ambient air, one at or
+    /// in the shield less.
     pub fn summaries(&self, peak_window: Option<f64>, names: &[String]) -> Vec<GaugeSummary> {
+        let ambient = self
+            .traces
+            .iter()
+            .filter_map(|g| g.p.iter().copied().find(|x| x.is_finite()))
+            .fold(0.0, f64::max);
+        let how = peak_window.map(|window| Incident { window, ambient });
         self.traces
             .iter()
             .map(|g| {
-                let mut s = g.summary(&self.times, peak_window);
-                g.add_cover(&mut s, &self.times, peak_window, names);
+                let mut s = g.summary(&self.times, how);
+                g.add_cover(&mut s, &self.times, how, names);
                 s
             })
             .collect()
@@ -233,7 +262,7 @@ impl GaugeTrace {
         &self,
         s: &mut GaugeSummary,
         times: &[f64],
-        peak_window: Option<f64>,
+        peak_window: Option<Incident>,
         names: &[String],
     ) {
         if self.material.len() != self.p.len() || self.p.is_empty() {
@@ -263,15 +292,15 @@ impl GaugeTrace {
     fn arrival_and_peak(
         &self,
         times: &[f64],
-        peak_window: Option<f64>,
+        peak_window: Option<Incident>,
     ) -> (Option<f64>, Option<usize>) {
         match peak_window {
-            Some(window) => match self.incident(times, window) {
+            Some(how) => match self.incident(times, how) {
                 Some((ta, _)) => {
                     let k = times.iter().position(|&x| x >= ta).unwrap_or(times.len());
                     let e = times
                         .iter()
-                        .position(|&x| x > ta + window)
+                        .position(|&x| x > ta + how.window)
                         .unwrap_or(times.len());
                     (Some(ta), self.argmax(k.saturating_sub(1), e))
                 }
@@ -285,7 +314,7 @@ impl GaugeTrace {
     /// arrival and peak ([`GaugeTrace::incident`] with the chamber's `peak_window`), beside
     /// the largest pressure of the whole record (`max_p`); other cases: the record's peak
     /// and the half-rise arrival ([`GaugeTrace::arrival`]).
-    pub fn summary(&self, times: &[f64], peak_window: Option<f64>) -> GaugeSummary {
+    pub fn summary(&self, times: &[f64], peak_window: Option<Incident>) -> GaugeSummary {
         let p0 = self.p.iter().copied().find(|x| x.is_finite());
         let (arrival, k_peak) = self.arrival_and_peak(times, peak_window);
         let peak = k_peak.map(|k| self.p[k]);
@@ -336,7 +365,14 @@ pub struct PositivePhase {
 
 #[cfg(test)]
 mod tests {
-    use super::GaugeTrace;
+    use super::{GaugeTrace, Incident};
+
+    fn window(window: f64) -> Incident {
+        Incident {
+            window,
+            ambient: 0.0,
+        }
+    }
 
     /// A synthetic record: ambient 1 bar, a triangular blast pulse arriving at 10 us
     /// (linear rise to 50 bar at 12 us, decay to 2 bar at 40 us), then a larger late spike
@@ -373,13 +409,13 @@ mod tests {
     #[test]
     fn incident_shock_ignores_the_late_spike() {
         let (t, g) = record();
-        let (ta, peak) = g.incident(&t, 1e-4).unwrap();
+        let (ta, peak) = g.incident(&t, window(1e-4)).unwrap();
         // 2 bar is reached at 10 + 1/24.5 us on the linear rise
         assert!((ta - (10.0 + 1.0 / 24.5) * 1e-6).abs() < 1e-12, "{ta}");
         assert!((peak - 50e5).abs() < 1e-6, "{peak}");
         // the whole-record peak is the spike; a window reaching it takes it
         assert!((g.peak() - 400e5).abs() < 1e-6);
-        assert!((g.incident(&t, 3e-4).unwrap().1 - 400e5).abs() < 1e-6);
+        assert!((g.incident(&t, window(3e-4)).unwrap().1 - 400e5).abs() < 1e-6);
     }
 
     /// A Friedlander pulse `p0 + P (1 - s/T) e^(-s/T)` arriving at `ta` (a jump, then the
@@ -442,7 +478,7 @@ mod tests {
     #[test]
     fn a_phase_that_does_not_end_has_no_duration() {
         let (t, g) = record();
-        let s = g.summary(&t, Some(1e-4));
+        let s = g.summary(&t, Some(window(1e-4)));
         assert!(s.positive_duration.is_none());
         assert!((s.peak_p.unwrap() - 50e5).abs() < 1e-6);
         assert!((s.peak_overpressure.unwrap() - 49e5).abs() < 1e-6);
@@ -465,6 +501,57 @@ mod tests {
             p: vec![1e5, 1.5e5, 1.9e5],
             material: Vec::new(),
         };
-        assert!(g.incident(&t, 1e-4).is_none());
+        assert!(g.incident(&t, window(1e-4)).is_none());
+    }
+
+    /// A gauge on the surface of a water shield (the water at 0 Pa, the air at 1 bar)
+    /// starts at 0.5 bar and rises to the ambient 1 bar within 5 us as the two settle;
+    /// the shock arrives at 20 us (linear rise to 100 bar at 22 us). Among the chamber's
+    /// gauges, one in the air reads the 1 bar ambient: the summaries time the arrival at
+    /// the shock (2 bar, on its rise), where the record's own first value would time it at
+    /// the settling (1 bar, at 5 us).
+    #[test]
+    fn a_gauge_on_the_shield_times_the_shock_not_the_settling() {
+        use super::Gauges;
+        let t: Vec<f64> = (0..200).map(|k| k as f64 * 0.5e-6).collect();
+        let shield = t
+            .iter()
+            .map(|&t| {
+                let us = t * 1e6;
+                let bar = if us < 5.0 {
+                    0.5 + 0.5 * us / 5.0
+                } else if us < 20.0 {
+                    1.0
+                } else if us < 22.0 {
+                    1.0 + 49.5 * (us - 20.0)
+                } else {
+                    100.0
+                };
+                bar * 1e5
+            })
+            .collect();
+        let trace = |name: &str, p: Vec<f64>| GaugeTrace {
+            name: name.into(),
+            position: vec![0.0, 0.1],
+            p,
+            material: Vec::new(),
+        };
+        let own = trace("A", shield);
+        let (ta_own, _) = own.incident(&t, window(1e-4)).unwrap();
+        assert!((ta_own - 5e-6).abs() < 1e-12, "{ta_own}");
+        let gauges = Gauges::<2> {
+            points: vec![
+                ("A".into(), [0.0, 0.1], None),
+                ("B".into(), [0.0, 0.2], None),
+            ],
+            times: t.clone(),
+            traces: vec![own, trace("B", vec![1e5; t.len()])],
+        };
+        let s = gauges.summaries(Some(1e-4), &[]);
+        let ta = s[0].arrival_t.unwrap();
+        // 2 bar on the rise from 1 bar at 20 us at 49.5 bar/us
+        assert!((ta - (20.0 + 1.0 / 49.5) * 1e-6).abs() < 1e-12, "{ta}");
+        assert!((s[0].peak_p.unwrap() - 100e5).abs() < 1e-6);
+        assert!(s[1].arrival_t.is_none());
     }
 }

@@ -17,7 +17,7 @@
 
 use crate::engine::boundary::{FaceKind, Plane};
 use crate::engine::integrate::Simulation;
-use crate::measure::gauges::GaugeTrace;
+use crate::measure::gauges::{GaugeTrace, Incident};
 use crate::measure::summary::{finite, WallLoadSummary};
 use crate::physics::scheme::Geometry;
 use crate::vector::Vector;
@@ -202,6 +202,11 @@ impl<const D: usize> WallLoads<D> {
     /// phase) of its record averaged over the last `average` s at each sample
     /// ([`running_mean`]; 0: the samples as they are), and its last pressure.
     pub fn summaries(&self, peak_window: Option<f64>, average: f64) -> Vec<WallLoadSummary> {
+        // the walls are in the air: each segment's first reading is the ambient
+        let how = peak_window.map(|window| Incident {
+            window,
+            ambient: 0.0,
+        });
         self.traces
             .iter()
             .map(|g| {
@@ -210,7 +215,7 @@ impl<const D: usize> WallLoads<D> {
                     ..g.clone()
                 };
                 WallLoadSummary {
-                    load: smooth.summary(&self.times, peak_window),
+                    load: smooth.summary(&self.times, how),
                     final_p: g.p.last().copied().and_then(finite),
                 }
             })
