@@ -126,9 +126,12 @@ fn print_summary(s: &Summary, out: &Path) {
     }
     for g in &s.gauges {
         println!(
-            "  gauge {:<10} peak {:.4e} Pa, arrival {}",
+            "  gauge {:<10} peak {}, arrival {}",
             g.name,
-            g.peak_p.unwrap_or(f64::NAN),
+            // no peak before a shock has arrived (a chamber gauge reached too early)
+            g.peak_p
+                .map(|p| format!("{p:.4e} Pa"))
+                .unwrap_or_else(|| "-".into()),
             g.arrival_t
                 .map(|t| format!("{t:.4e} s"))
                 .unwrap_or_else(|| "-".into())
