@@ -262,7 +262,7 @@ impl GaugeTrace {
         &self,
         s: &mut GaugeSummary,
         times: &[f64],
-        peak_window: Option<Incident>,
+        incident: Option<Incident>,
         names: &[String],
     ) {
         if self.material.len() != self.p.len() || self.p.is_empty() {
@@ -281,7 +281,7 @@ impl GaugeTrace {
         let n = self.material.len() as f64;
         s.covered_by = counts.into_iter().map(|(k, c)| (k, c as f64 / n)).collect();
         s.peak_material = self
-            .arrival_and_peak(times, peak_window)
+            .arrival_and_peak(times, incident)
             .1
             .map(|k| name(self.material[k]));
     }
@@ -292,9 +292,9 @@ impl GaugeTrace {
     fn arrival_and_peak(
         &self,
         times: &[f64],
-        peak_window: Option<Incident>,
+        incident: Option<Incident>,
     ) -> (Option<f64>, Option<usize>) {
-        match peak_window {
+        match incident {
             Some(how) => match self.incident(times, how) {
                 Some((ta, _)) => {
                     let k = times.iter().position(|&x| x >= ta).unwrap_or(times.len());
@@ -310,13 +310,13 @@ impl GaugeTrace {
         }
     }
 
-    /// One gauge in the summary. Chamber gauges (`peak_window` given): the incident shock's
+    /// One gauge in the summary. Chamber gauges (`incident` given): the incident shock's
     /// arrival and peak ([`GaugeTrace::incident`] with the chamber's `peak_window`), beside
     /// the largest pressure of the whole record (`max_p`); other cases: the record's peak
     /// and the half-rise arrival ([`GaugeTrace::arrival`]).
-    pub fn summary(&self, times: &[f64], peak_window: Option<Incident>) -> GaugeSummary {
+    pub fn summary(&self, times: &[f64], incident: Option<Incident>) -> GaugeSummary {
         let p0 = self.p.iter().copied().find(|x| x.is_finite());
-        let (arrival, k_peak) = self.arrival_and_peak(times, peak_window);
+        let (arrival, k_peak) = self.arrival_and_peak(times, incident);
         let peak = k_peak.map(|k| self.p[k]);
         let phase = arrival.and_then(|ta| self.positive_phase(times, ta));
         GaugeSummary {
@@ -339,7 +339,7 @@ impl GaugeTrace {
                 .and_then(finite),
             peak_material: None,
             covered_by: BTreeMap::new(),
-            chamber: peak_window.map(|_| ChamberGauge {
+            chamber: incident.map(|_| ChamberGauge {
                 max_p: self.peak(),
                 definition: "arrival: first time the gauge pressure reaches twice its \
                     initial value; peak: largest pressure within chamber.peak_window \
