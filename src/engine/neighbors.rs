@@ -189,34 +189,53 @@ impl<const D: usize> Grid<D> {
     /// branch-free: each scanned particle is written and kept by advancing the length, so
     /// that the ~1/3 of them inside the ball cost no mispredicted branch (chamber: the
     /// whole run 1.2 times faster). In 1D the cell order is the order along the line, the
-    /// branch is predictable and the plain test is faster (measured: 1.3 times).
+    /// branch is predictable and the plain test is faster (measured: 1.3 times). The
+    /// room for the writes is made once per query in 2D, once per row of cells in 3D
+    /// (each measured faster there, docs/measurements.md 2026-12-22 third session).
     #[inline(always)]
     pub fn gather_into(&self, q: &Vector<D>, radius: f64, out: &mut Vec<(u32, f64)>) {
         let r2max = radius * radius;
-        self.rows(q, radius, |a, b| {
-            let (xs, js) = (&self.xs[a..b], &self.sorted[a..b]);
-            if D == 1 {
-                for (xj, &j) in xs.iter().zip(js) {
+        if D == 1 {
+            self.rows(q, radius, |a, b| {
+                for (xj, &j) in self.xs[a..b].iter().zip(&self.sorted[a..b]) {
                     let d = q[0] - xj[0];
                     if d * d < r2max {
                         out.push((j, d * d));
                     }
                 }
-                return;
-            }
-            let mut len = out.len();
-            out.resize(len + (b - a), (0, 0.0));
-            for (xj, &j) in xs.iter().zip(js) {
-                let mut r2 = 0.0;
-                for k in 0..D {
-                    let d = q[k] - xj[k];
-                    r2 += d * d;
+            });
+            return;
+        }
+        if D > 2 {
+            // row by row (measured on `sedov3d`: 7 % faster than room for the whole block)
+            self.rows(q, radius, |a, b| {
+                let mut len = out.len();
+                out.resize(len + (b - a), (0, 0.0));
+                for (xj, &j) in self.xs[a..b].iter().zip(&self.sorted[a..b]) {
+                    let r2 = dist2(q, xj);
+                    out[len] = (j, r2);
+                    len += (r2 < r2max) as usize;
                 }
-                out[len] = (j, r2);
+                out.truncate(len);
+            });
+            return;
+        }
+        // 2D: room for every scanned entry at once, then each row written into it (the
+        // 50 x 50 chamber 3 % faster than row by row, the same bits)
+        let mut scanned = 0;
+        self.rows(q, radius, |a, b| scanned += b - a);
+        let start = out.len();
+        out.resize(start + scanned, (0, 0.0));
+        let room = &mut out[start..];
+        let mut len = 0;
+        self.rows(q, radius, |a, b| {
+            for (xj, &j) in self.xs[a..b].iter().zip(&self.sorted[a..b]) {
+                let r2 = dist2(q, xj);
+                room[len] = (j, r2);
                 len += (r2 < r2max) as usize;
             }
-            out.truncate(len);
         });
+        out.truncate(start + len);
     }
 
     /// Calls `f(a, b)` for each row of the cells that the ball of `radius` around `q`
@@ -251,6 +270,17 @@ impl<const D: usize> Grid<D> {
             }
         }
     }
+}
+
+/// `|a - b|^2`, summed axis by axis in order (every search of this module sums so).
+#[inline(always)]
+fn dist2<const D: usize>(a: &Vector<D>, b: &Vector<D>) -> f64 {
+    let mut r2 = 0.0;
+    for k in 0..D {
+        let d = a[k] - b[k];
+        r2 += d * d;
+    }
+    r2
 }
 
 /// Cell side for a set of smoothing lengths: twice the median `h`, so that particles with a
