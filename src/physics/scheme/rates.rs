@@ -232,7 +232,7 @@ fn rates_of<const D: usize>(
     pd: &[f64],
 ) -> Rates<D> {
     let s = stride(D);
-    let ri = &pd[i * s..(i + 1) * s];
+    let ri = &pd[i * s..][..s];
     let xi: [f64; D] = std::array::from_fn(|k| ri[k]);
     let vi: [f64; D] = std::array::from_fn(|k| ri[D + k]);
     let fi = &ri[2 * D..];
@@ -248,7 +248,7 @@ fn rates_of<const D: usize>(
     let mut vrel2: f64 = 0.0;
     for &j in nl.of(i) {
         let j = j as usize;
-        let rj = &pd[j * s..(j + 1) * s];
+        let rj = &pd[j * s..][..s];
         let mut dx = [0.0; D];
         let mut r2 = 0.0;
         for k in 0..D {

@@ -463,8 +463,8 @@ fn gradients<const D: usize>(
         geo,
         #[inline(always)]
         |geo, i, j, r, own| {
-            let ri = &rec[i * s..(i + 1) * s];
-            let rj = &rec[j * s..(j + 1) * s];
+            let ri = &rec[i * s..][..s];
+            let rj = &rec[j * s..][..s];
             let (pg, dx) = pair_geo::<D>(ri, rj, r);
             geo.push(pg);
             let (fi, fj) = (&ri[2 * D..], &rj[2 * D..]);
@@ -648,8 +648,8 @@ pub fn compute_rates<const D: usize>(
             *k += 1;
             let t = pair_terms::<D>(i, j, pg, rec, grads, prm)?;
             let (fi, fj) = (
-                &rec[i * stride(D) + 2 * D..(i + 1) * stride(D)],
-                &rec[j * stride(D) + 2 * D..(j + 1) * stride(D)],
+                &rec[i * stride(D)..][2 * D..stride(D)],
+                &rec[j * stride(D)..][2 * D..stride(D)],
             );
             let (mi, mj) = (fi[M], fj[M]);
             own.add(&t, mj, fj[VOL], 1.0);
@@ -786,8 +786,8 @@ fn pair_terms<const D: usize>(
     prm: &SchemeParams,
 ) -> Option<PairTerms<D>> {
     let (s, gs) = (stride(D), grad_stride(D));
-    let ri = &rec[i * s..(i + 1) * s];
-    let rj = &rec[j * s..(j + 1) * s];
+    let ri = &rec[i * s..][..s];
+    let rj = &rec[j * s..][..s];
     let (fi, fj) = (&ri[2 * D..], &rj[2 * D..]);
     if pg.r == 0.0 {
         return None;
@@ -807,8 +807,8 @@ fn pair_terms<const D: usize>(
     let gw = -r * pg.g;
     let (pi, pj) = (fi[P], fj[P]);
     let same = fi[MAT] == fj[MAT];
-    let gi = &grads[i * gs..(i + 1) * gs];
-    let gj = &grads[j * gs..(j + 1) * gs];
+    let gi = &grads[i * gs..][..gs];
+    let gj = &grads[j * gs..][..gs];
     // limited reconstruction to the midpoint
     let (p_l, u_l, p_r, u_r) = if same {
         // the pair's difference `c` against each particle's difference on its far side
@@ -1370,7 +1370,7 @@ mod tests {
                 let mc: [f64; 3] = std::array::from_fn(|k| dot(&m[k], &c));
                 std::array::from_fn(|k| dot(&inv[k], &mc))
             };
-            let got = &grads[i * gs..(i + 1) * gs];
+            let got = &grads[i * gs..][..gs];
             let mut pairs = vec![(expect(a), &got[..3])];
             for (row, br) in b.iter().enumerate() {
                 pairs.push((expect(*br), &got[3 + 3 * row..6 + 3 * row]));
