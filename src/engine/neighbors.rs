@@ -221,7 +221,7 @@ impl<const D: usize> Grid<D> {
             return;
         }
         // 2D: room for every scanned entry at once, then each row written into it (the
-        // 50 x 50 chamber 3 % faster than row by row, the same bits)
+        // 50 x 50 chamber 2-3 % faster than row by row, the same bits)
         let mut scanned = 0;
         self.rows(q, radius, |a, b| scanned += b - a);
         let start = out.len();
