@@ -328,10 +328,11 @@ fn air_part(md: &mut String, out: &Path, label: &str, a: &Summary, p_air: f64) {
         md,
         "Chamber: quarter model, walls at x = y = L = 0.5 m (docs/chamber.md; the paper \
          does not give the size), {} particles, programmed burn from the centre. The gauges \
-         read the chamber air only (Shepard interpolation over the air particles: blind to \
-         water spray and to the products, which fill the region around the axis; a gap \
-         in a trace is a time when no air covers the gauge). Arrival: the first time a \
-         gauge's pressure doubles; peak: the largest pressure within 0.1 ms after it (the \
+         read whatever covers them, as a transducer would: air, products or water \
+         (Shepard interpolation over every material; the material at each peak and the \
+         share of the time each covered the gauge are in the run's `summary.json`). Arrival: the first time a \
+         gauge reads twice the ambient (the larger of its first reading and the \
+         chamber's ambient air); peak: the largest pressure within 0.1 ms after it (the \
          incident shock; later reflections and late spikes are in `max_p`). The \
          equilibrium: the chamber has settled once, over the trailing 1 ms, the gauges \
          (reading the gas mixture, air and products, never water) agree in their time \

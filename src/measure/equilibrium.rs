@@ -46,8 +46,8 @@ pub enum Reads {
     /// detonation products), whatever the gauge's own `materials` (default).
     #[default]
     Gas,
-    /// The gauge's own `materials` (the chamber gauges: air only), as for the peaks; a
-    /// gauge covered by other materials reads nothing and the others decide.
+    /// The gauge's own `materials` (the chamber gauges: every material), as for the
+    /// peaks; a gauge covered by other materials reads nothing and the others decide.
     Gauges,
 }
 
