@@ -4,10 +4,12 @@
 
 use crate::job::observer::RunObserver;
 use crate::job::run::{self, RunOptions};
+use crate::job::status::{self, RunInSweep, SweepStatus};
 use crate::measure::summary::{finite, Summary};
 use crate::output::files;
 use crate::setup::case::CaseSource;
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 /// One run of a study.
 #[derive(Debug, Clone)]
@@ -141,6 +143,8 @@ pub fn run_many(
     let next = std::sync::atomic::AtomicUsize::new(0);
     let results: Vec<std::sync::Mutex<Option<anyhow::Result<Summary>>>> =
         runs.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    // a line on the running runs every minute (each run itself is quiet)
+    let status = SweepStatus::new(runs.len(), Duration::from_secs_f64(status::EVERY_S));
     std::thread::scope(|s| {
         for _ in 0..jobs.min(runs.len()) {
             s.spawn(|| {
@@ -163,12 +167,19 @@ pub fn run_many(
                         p.label,
                         dir.display()
                     ));
+                    status.start(k, &p.label);
+                    let run_obs = RunInSweep {
+                        k,
+                        status: &status,
+                        outer: obs,
+                    };
                     let r = match &pool {
                         Ok(pool) => pool.install(|| {
-                            run_point(src, &p.overrides, &dir, true, true, overwrite, obs)
+                            run_point(src, &p.overrides, &dir, false, true, overwrite, &run_obs)
                         }),
                         Err(e) => Err(anyhow::anyhow!("cannot start worker threads: {e}")),
                     };
+                    status.finish(k);
                     if let Ok(v) = &r {
                         obs.message(&format!(
                             "  [{}/{}] {} {} in {:.0} s",
