@@ -330,9 +330,9 @@ fn air_part(md: &mut String, out: &Path, label: &str, a: &Summary, p_air: f64) {
          does not give the size), {} particles, programmed burn from the centre. The gauges \
          read whatever covers them, as a transducer would: air, products or water \
          (Shepard interpolation over every material; the material at each peak and the \
-         share of the time each covered the gauge are in the run's `summary.json`). Arrival: the first time a \
-         gauge reads twice the ambient (the larger of its first reading and the \
-         chamber's ambient air); peak: the largest pressure within 0.1 ms after it (the \
+         share of the time each covered the gauge are in the run's `summary.json`). \
+         Arrival: the first time a gauge reads twice the ambient (the larger of its first \
+         reading and the chamber's ambient air); peak: the largest pressure within 0.1 ms after it (the \
          incident shock; later reflections and late spikes are in `max_p`). The \
          equilibrium: the chamber has settled once, over the trailing 1 ms, the gauges \
          (reading the gas mixture, air and products, never water) agree in their time \

@@ -90,6 +90,9 @@ impl SweepStatus {
             .running
             .values()
             .map(|r| {
+                if r.t_end.is_nan() {
+                    return format!("{} starting", r.label); // no step yet
+                }
                 let pc = 100.0 * (r.t / r.t_end).clamp(0.0, 1.0);
                 format!(
                     "{} step {}, t = {:.3e} of {:.3e} s ({pc:.0} %)",
@@ -179,6 +182,7 @@ mod tests {
         status.finish(1);
         status.start(2, "gap");
         b.progress(&step(7, 1e-3));
+        assert!(lines.0.lock().unwrap()[0].contains("air starting"));
         a.progress(&step(40, 2.5e-3));
         let got = lines.0.lock().unwrap().clone();
         assert_eq!(got.len(), 2);
