@@ -1,7 +1,7 @@
 //! The progress of the runs of a sweep (also of a convergence study, an optimisation and the
 //! paper's reproduction), reported as one line at a fixed interval: the runs of a sweep
-//! are quiet, and without it a 15-minute chamber run says nothing between its start and
-//! its end.
+//! have no progress bar of their own, and without it a 15-minute chamber run said nothing
+//! between its start and its end.
 
 use crate::job::observer::{ProgressEvent, RunObserver};
 use std::collections::BTreeMap;

@@ -143,7 +143,8 @@ pub fn run_many(
     let next = std::sync::atomic::AtomicUsize::new(0);
     let results: Vec<std::sync::Mutex<Option<anyhow::Result<Summary>>>> =
         runs.iter().map(|_| std::sync::Mutex::new(None)).collect();
-    // a line on the running runs every minute (each run itself is quiet)
+    // the runs' steps go to one status, which prints a line on those running every minute
+    // (a run of a sweep has no progress bar of its own)
     let status = SweepStatus::new(runs.len(), Duration::from_secs_f64(status::EVERY_S));
     std::thread::scope(|s| {
         for _ in 0..jobs.min(runs.len()) {
