@@ -126,9 +126,12 @@ enum Cmd {
     /// Measure throughput on 2D lattices and on the built-in cases (particle-steps/s, pair
     /// interactions/s, time by phase, memory per particle).
     Bench {
-        /// Particle counts to measure.
+        /// Particle counts of the 2D lattices.
         #[arg(long, value_delimiter = ',', default_values_t = vec![10_000usize, 100_000])]
         n: Vec<usize>,
+        /// Particle counts of the 3D lattices (none: `--n3 0`).
+        #[arg(long, value_delimiter = ',', default_values_t = vec![27_000usize])]
+        n3: Vec<usize>,
         /// Steps per measurement.
         #[arg(long, default_value_t = 20)]
         steps: usize,
@@ -222,9 +225,10 @@ fn dispatch(cmd: Cmd) -> anyhow::Result<()> {
         Cmd::Resume { dir, quiet } => run::resume(&dir, quiet),
         Cmd::Bench {
             n,
+            n3,
             steps,
             case_steps,
-        } => bench::bench(&n, steps, case_steps),
+        } => bench::bench(&n, &n3, steps, case_steps),
         Cmd::Paper {
             out,
             set,

@@ -1,4 +1,5 @@
-//! Throughput measurement on 2D lattices, shared by `blastsph bench` and `cargo bench`.
+//! Throughput measurement on 2D and 3D lattices, shared by `blastsph bench` and
+//! `cargo bench`.
 
 use crate::engine::boundary::{FaceKind, Plane};
 use crate::engine::integrate::Simulation;
@@ -9,39 +10,48 @@ use crate::engine::timing::PhaseTimes;
 use crate::physics::material;
 use std::time::Instant;
 
-/// A square 2D lattice of about `n` air particles at rest with a small hot spot, in a box
-/// with symmetry planes on all faces (so that the work per particle is that of the bulk).
-pub fn lattice_2d(n: usize) -> Simulation<2> {
-    let side = (n as f64).sqrt().round() as usize;
+/// A cubic lattice in `D` dimensions of about `n` air particles at rest (the nearest
+/// `side^D`) with a small hot spot at the centre, in the unit box with symmetry planes on
+/// all faces (so that the work per particle is that of the bulk), at the default
+/// neighbour count.
+pub fn lattice<const D: usize>(n: usize) -> Simulation<D> {
+    let side = ((n as f64).powf(1.0 / D as f64).round() as usize).max(2);
     let dx = 1.0 / side as f64;
-    let air = material::builtin("air").unwrap();
     let rho = 1.0;
-    let m = rho * dx * dx;
-    let h = crate::physics::kernel::initial_h(2, 21, m, rho);
-    let mut seeds = Vec::with_capacity(side * side);
-    for j in 0..side {
-        for i in 0..side {
-            let x = [(i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx];
-            let r2 = (x[0] - 0.5).powi(2) + (x[1] - 0.5).powi(2);
-            let e = if r2 < 0.01 { 2.5e6 } else { 2.5e5 };
-            seeds.push(Seed {
-                x,
-                v: [0.0; 2],
-                m,
-                rho,
-                e,
-                h,
-                mat: 3,
-                t_burn: f64::INFINITY,
-            });
-        }
+    let m = rho * dx.powi(D as i32);
+    let h =
+        crate::physics::kernel::initial_h(D, crate::physics::kernel::default_neighbours(D), m, rho);
+    let air = material::BUILTIN
+        .iter()
+        .position(|&n| n == "air")
+        .expect("air is built in") as u16;
+    let total = side.pow(D as u32);
+    let mut seeds = Vec::with_capacity(total);
+    for k in 0..total {
+        let mut rest = k;
+        let x: [f64; D] = std::array::from_fn(|_| {
+            let i = rest % side;
+            rest /= side;
+            (i as f64 + 0.5) * dx
+        });
+        let r2: f64 = x.iter().map(|c| (c - 0.5).powi(2)).sum();
+        let e = if r2 < 0.01 { 2.5e6 } else { 2.5e5 };
+        seeds.push(Seed {
+            x,
+            v: [0.0; D],
+            m,
+            rho,
+            e,
+            h,
+            mat: air,
+            t_burn: f64::INFINITY,
+        });
     }
-    let _ = air;
     let mats: Vec<_> = material::BUILTIN
         .iter()
         .map(|n| material::builtin(n).unwrap())
         .collect();
-    let planes = (0..2)
+    let planes = (0..D)
         .flat_map(|axis| {
             [false, true].map(|upper| Plane {
                 axis,
@@ -64,6 +74,8 @@ pub fn lattice_2d(n: usize) -> Simulation<2> {
 /// Result of one throughput measurement.
 #[derive(Debug, Clone, Copy)]
 pub struct Throughput {
+    /// The lattice's dimension.
+    pub dimension: usize,
     pub particles: usize,
     pub particle_steps_per_s: f64,
     pub pairs_per_s: f64,
@@ -76,9 +88,10 @@ pub struct Throughput {
     pub heap_bytes: usize,
 }
 
-/// Measures full SPH steps and the neighbour-grid build on a 2D lattice.
-pub fn measure(n: usize, steps: usize) -> Throughput {
-    let mut sim = lattice_2d(n);
+/// Measures full SPH steps and the neighbour-grid build on a `D`-dimensional lattice of
+/// about `n` particles ([`lattice`]).
+pub fn measure<const D: usize>(n: usize, steps: usize) -> Throughput {
+    let mut sim = lattice::<D>(n);
     sim.evaluate();
     sim.advance(f64::INFINITY).unwrap();
     let before = sim.timing;
@@ -91,7 +104,7 @@ pub fn measure(n: usize, steps: usize) -> Throughput {
     let el = t0.elapsed().as_secs_f64();
     let phases = sim.timing.minus(&before);
     let np = sim.particles.n_real;
-    let mut g = Grid::<2>::default();
+    let mut g = Grid::<D>::default();
     let t1 = Instant::now();
     let reps = 10;
     let cell = crate::engine::neighbors::cell_size(&sim.particles.h);
@@ -103,6 +116,7 @@ pub fn measure(n: usize, steps: usize) -> Throughput {
     }
     let el1 = t1.elapsed().as_secs_f64();
     Throughput {
+        dimension: D,
         particles: np,
         particle_steps_per_s: (np * steps) as f64 / el,
         pairs_per_s: pairs as f64 / el,
@@ -113,8 +127,8 @@ pub fn measure(n: usize, steps: usize) -> Throughput {
     }
 }
 
-/// The lattice benchmark: one measurement per particle count, with the machine's threads
-/// and cores. Its `Display` is the table the command line prints.
+/// The lattice benchmark: one measurement per dimension and particle count, with the
+/// machine's threads and cores. Its `Display` is the table the command line prints.
 #[derive(Debug, Clone)]
 pub struct LatticeBench {
     /// Worker threads used.
@@ -124,14 +138,17 @@ pub struct LatticeBench {
     pub rows: Vec<Throughput>,
 }
 
-/// Measures the lattices of about `ns` particles, `steps` steps each.
-pub fn lattice_bench(ns: &[usize], steps: usize) -> LatticeBench {
+/// Measures the 2D lattices of about `ns` particles and the 3D ones of about `ns3`,
+/// `steps` steps each.
+pub fn lattice_bench(ns: &[usize], ns3: &[usize], steps: usize) -> LatticeBench {
+    let mut rows: Vec<Throughput> = ns.iter().map(|&n| measure::<2>(n, steps)).collect();
+    rows.extend(ns3.iter().map(|&n| measure::<3>(n, steps)));
     LatticeBench {
         threads: rayon::current_num_threads(),
         cores: std::thread::available_parallelism()
             .map(|n| n.get())
             .unwrap_or(1),
-        rows: ns.iter().map(|&n| measure(n, steps)).collect(),
+        rows,
     }
 }
 
@@ -139,12 +156,13 @@ impl std::fmt::Display for LatticeBench {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(
             f,
-            "2D lattice benchmark, {} threads, {} cores",
+            "lattice benchmark, {} threads, {} cores",
             self.threads, self.cores
         )?;
         writeln!(
             f,
-            "{:>10} {:>17} {:>12} {:>12} {:>12} {:>13} {:>13}",
+            "{:>2} {:>10} {:>17} {:>12} {:>12} {:>12} {:>13} {:>13}",
+            "D",
             "particles",
             "particle-steps/s",
             "us/p-step",
@@ -156,7 +174,8 @@ impl std::fmt::Display for LatticeBench {
         for t in &self.rows {
             writeln!(
                 f,
-                "{:>10} {:>17.3e} {:>12.3} {:>12.3e} {:>12.1} {:>13.2} {:>13.0}",
+                "{:>2} {:>10} {:>17.3e} {:>12.3} {:>12.3e} {:>12.1} {:>13.2} {:>13.0}",
+                t.dimension,
                 t.particles,
                 t.particle_steps_per_s,
                 1e6 / t.particle_steps_per_s,
@@ -169,7 +188,8 @@ impl std::fmt::Display for LatticeBench {
         for t in &self.rows {
             writeln!(
                 f,
-                "{:>10} time by phase: {}",
+                "{:>2} {:>10} time by phase: {}",
+                t.dimension,
                 t.particles,
                 t.phases.shares()
             )?;
@@ -270,4 +290,32 @@ pub fn case_table(rows: &[CaseThroughput], threads: usize) -> String {
         ));
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A lattice fills the unit box with `side^D` particles of the density 1 (its mass is
+    /// the box's volume), and with the symmetry planes every particle sees the bulk's
+    /// neighbour count, the default less itself, within 10 %.
+    #[test]
+    fn lattices_fill_the_unit_box_at_the_default_neighbour_count() {
+        fn check<const D: usize>(n: usize, side: usize) {
+            let sim = lattice::<D>(n);
+            assert_eq!(sim.particles.n_real, side.pow(D as u32));
+            let mass: f64 = sim.particles.m[..sim.particles.n_real].iter().sum();
+            assert!((mass - 1.0).abs() < 1e-12, "{D}D mass {mass}");
+            let t = measure::<D>(n, 1);
+            let n0 = (crate::physics::kernel::default_neighbours(D) - 1) as f64;
+            assert!(
+                (t.pairs_per_particle - n0).abs() < 0.1 * n0,
+                "{D}D: {} pairs a particle against {n0}",
+                t.pairs_per_particle
+            );
+            assert_eq!(t.dimension, D);
+        }
+        check::<2>(400, 20);
+        check::<3>(1000, 10);
+    }
 }
