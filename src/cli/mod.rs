@@ -123,7 +123,7 @@ enum Cmd {
         #[arg(long)]
         overwrite: bool,
     },
-    /// Measure throughput on 2D lattices and on the built-in cases (particle-steps/s, pair
+    /// Measure throughput on 2D and 3D lattices and on the built-in cases (particle-steps/s, pair
     /// interactions/s, time by phase, memory per particle).
     Bench {
         /// Particle counts of the 2D lattices.
