@@ -20,6 +20,7 @@ use crate::engine::boundary::{self, Plane, WallRepulsion};
 use crate::engine::neighbors::{self, Candidates, Grid, NeighbourList};
 use crate::engine::ordering;
 use crate::engine::particles::Particles;
+use crate::engine::refine::{self, RefineParams, Resolution};
 use crate::engine::smoothing::{self, SmoothingMode, SmoothingParams};
 use crate::engine::timebins::TimeBins;
 use crate::engine::timing::{Lap, PhaseTimes};
@@ -60,6 +61,16 @@ pub struct Counters {
     /// the cycle (they took the tick).
     #[serde(default)]
     pub dt_under_resolved: u64,
+    /// Volume-adaptive gas ([`crate::engine::refine`]): particles split into `2^D`.
+    #[serde(default)]
+    pub splits: u64,
+    /// Splits not made because the real particles would have exceeded
+    /// `refine.max_growth` times their initial number.
+    #[serde(default)]
+    pub split_refused: u64,
+    /// The real particles' initial number, which `refine.max_growth` refers to.
+    #[serde(default)]
+    pub particles_initial: u64,
 }
 
 /// A simulation that went unphysical, where and when; or, with no position, one that
@@ -152,6 +163,10 @@ pub struct Simulation<const D: usize> {
     density_plan: DensityPlan,
     evaluated: bool,
     dt_first: f64,
+    /// Volume-adaptive gas ([`crate::engine::refine`]); off by default.
+    pub refine: RefineParams,
+    /// The target volumes of the splitting (the layout's spacing field).
+    pub resolution: Option<Resolution>,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -202,6 +217,8 @@ impl<const D: usize> Simulation<D> {
             drift_wall_dv: Vec::new(),
             evaluated: false,
             dt_first: 0.0,
+            refine: RefineParams::default(),
+            resolution: None,
         }
     }
 
@@ -712,8 +729,58 @@ impl<const D: usize> Simulation<D> {
         lap.lap();
         self.closing_kick(|_| Some(half));
         self.check()?;
+        self.refine_particles();
         self.timing.step_s += lap.lap();
         Ok(dt)
+    }
+
+    /// Splits the gas particles that have grown beyond the target volume of the layout
+    /// ([`crate::engine::refine`]; with `refine.split` and a resolution field, one global
+    /// step, planar geometry) and re-evaluates the rates at the new particles, so that the
+    /// next step opens on them; within `refine.max_growth` times the initial count.
+    fn refine_particles(&mut self) {
+        let Some(res) = &self.resolution else {
+            return;
+        };
+        if !self.refine.split
+            || self.stepping.levels > 0
+            || self.geometry != scheme::Geometry::Planar
+        {
+            return;
+        }
+        let p = &self.particles;
+        if self.counters.particles_initial == 0 {
+            self.counters.particles_initial = p.n_real as u64;
+        }
+        let gas = self.gas_materials();
+        let mut which = refine::candidates(p, res, self.refine.ratio, &gas);
+        if which.is_empty() {
+            return;
+        }
+        let room = (self.refine.max_growth * self.counters.particles_initial as f64) as usize;
+        let per = (1usize << D) - 1;
+        let allowed = room.saturating_sub(p.n_real) / per;
+        if which.len() > allowed {
+            self.counters.split_refused += (which.len() - allowed) as u64;
+            which.truncate(allowed);
+            if which.is_empty() {
+                return;
+            }
+        }
+        let mut next_id = p.id[..p.n_fixed_end].iter().copied().max().unwrap_or(0) + 1;
+        let margin = self.wall.range();
+        refine::split(
+            &mut self.particles,
+            &which,
+            &self.planes,
+            margin,
+            &mut next_id,
+        );
+        self.counters.splits += which.len() as u64;
+        let n = self.particles.n_real;
+        self.h_old = self.particles.h[..n].to_vec();
+        self.cands_valid = false;
+        self.evaluate();
     }
 
     /// Sorts the real particles along the Morton curve of the cells of the neighbour grid

@@ -17,6 +17,7 @@ pub mod integrate;
 pub mod neighbors;
 pub mod ordering;
 pub mod particles;
+pub mod refine;
 pub mod smoothing;
 pub mod step_control;
 pub mod timebins;

@@ -148,6 +148,38 @@ impl<const D: usize> Particles<D> {
             + (self.id.capacity() + self.src.capacity()) * 4
     }
 
+    /// Inserts `seeds` as real particles after the real block, before the fixed ones
+    /// (which keep their identity, pressure and sound speed), with ids from `next_id` on
+    /// (advanced); the ghosts are removed (the next evaluation rebuilds them).
+    pub fn insert_real(&mut self, seeds: &[Seed<D>], next_id: &mut u32) {
+        if seeds.is_empty() {
+            return;
+        }
+        self.clear_ghosts();
+        let at = self.n_real;
+        let k = seeds.len();
+        let fresh = |n| (0..n).map(|_| Default::default());
+        fn splice<T: Clone>(v: &mut Vec<T>, at: usize, new: impl Iterator<Item = T>) {
+            v.splice(at..at, new);
+        }
+        splice(&mut self.x, at, seeds.iter().map(|s| s.x));
+        splice(&mut self.v, at, seeds.iter().map(|s| s.v));
+        splice(&mut self.m, at, seeds.iter().map(|s| s.m));
+        splice(&mut self.rho, at, seeds.iter().map(|s| s.rho));
+        splice(&mut self.e, at, seeds.iter().map(|s| s.e));
+        splice(&mut self.h, at, seeds.iter().map(|s| s.h));
+        splice(&mut self.p, at, fresh(k));
+        splice(&mut self.c, at, fresh(k));
+        splice(&mut self.mat, at, seeds.iter().map(|s| s.mat));
+        let first = *next_id;
+        splice(&mut self.id, at, (0..k as u32).map(|j| first + j));
+        *next_id += k as u32;
+        splice(&mut self.t_burn, at, seeds.iter().map(|s| s.t_burn));
+        splice(&mut self.src, at, std::iter::repeat_n(u32::MAX, k));
+        self.n_real += k;
+        self.n_fixed_end += k;
+    }
+
     /// Removes all ghosts.
     pub fn clear_ghosts(&mut self) {
         let n = self.n_fixed_end;

@@ -28,8 +28,8 @@ pub const FILE: &str = "checkpoint.bin";
 /// one before they end.
 pub const DEFAULT_EVERY_S: f64 = 600.0;
 
-/// Format version of [`Checkpoint`] (2: the splitting state left the simulation state, 2026-12-21).
-const VERSION: u32 = 3;
+/// Format version of [`Checkpoint`] (4: the counters of the volume-adaptive gas).
+const VERSION: u32 = 4;
 
 /// Everything a resumed run needs.
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -265,6 +265,9 @@ impl<const D: usize> Running<D> {
                 .stray_particles
                 .push(StraySample { t: sim.t, count });
         }
+        if let Some(s) = mixing::shield_sample(sim) {
+            self.resolution.shield.push(s);
+        }
         // the snapshot's files go into the manifest before they are written
         let mut names = Vec::new();
         match D {

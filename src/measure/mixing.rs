@@ -51,6 +51,40 @@ pub struct ResolutionSummary {
     /// The largest stray count, sampled with the mass ratio (every [`RATIO_EVERY`] steps and
     /// at every snapshot; gas crossing a shield may be in it only for a few microseconds).
     pub stray_max: Option<StraySample>,
+    /// The largest neighbour volume ratio `max V_j / V_i` (`V = m / rho`), sampled with the
+    /// mass ratio: the invariant of one particle size across materials.
+    #[serde(default)]
+    pub max_volume_ratio: VolumeRatio,
+    /// Whether the shield holds, at each snapshot (runs with an explosive and a liquid).
+    #[serde(default)]
+    pub shield: Vec<ShieldSample>,
+}
+
+/// The largest neighbour volume ratio seen over a run, where and when.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct VolumeRatio {
+    /// `max V_j / V_i` over the real pairs within the kernel support `2 h_i` of `i`.
+    pub ratio: f64,
+    /// Time of the sample that gave it, s.
+    pub t: f64,
+    /// The materials of the larger and the smaller particle.
+    pub large: String,
+    pub small: String,
+}
+
+/// Products against the liquid around them at one time, per direction sector about the
+/// origin (5 degree sectors of the polar angle in 2D; 10 x 10 degree sectors of the polar
+/// and azimuthal angles in 3D): the liquid's inner edge in a sector is the smallest
+/// radius of its liquid particles there.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ShieldSample {
+    /// Time, s.
+    pub t: f64,
+    /// Products particles beyond the liquid's inner edge of their sector.
+    pub products_beyond: usize,
+    /// The largest excess of the products' outermost radius over the liquid's inner edge
+    /// among the sectors that hold both, m (negative: the products are inside everywhere).
+    pub penetration_m: f64,
 }
 
 /// Steps between two samples of the neighbour mass ratio.
@@ -139,19 +173,100 @@ pub fn stray_gas<const D: usize>(sim: &Simulation<D>) -> usize {
 /// materials of `j` (heavier) and `i` (lighter); `(1, 0, 0)` for a single particle.
 pub fn max_neighbour_mass_ratio<const D: usize>(sim: &Simulation<D>) -> (f64, u16, u16) {
     let p = &sim.particles;
+    max_neighbour_ratio(sim, |i| p.m[i])
+}
+
+/// The largest `V_j / V_i` (`V = m / rho`) over the same pairs, with the materials of the
+/// larger and the smaller particle.
+pub fn max_neighbour_volume_ratio<const D: usize>(sim: &Simulation<D>) -> (f64, u16, u16) {
+    let p = &sim.particles;
+    max_neighbour_ratio(sim, |i| p.m[i] / p.rho[i])
+}
+
+/// The largest `q_j / q_i` over the real pairs with `|x_i - x_j| < 2 h_i`.
+fn max_neighbour_ratio<const D: usize>(
+    sim: &Simulation<D>,
+    q: impl Fn(usize) -> f64,
+) -> (f64, u16, u16) {
+    let p = &sim.particles;
     let mut best = (1.0, 0u16, 0u16);
     if let Some(&m) = p.mat[..p.n_real].first() {
         best = (1.0, m, m);
     }
     for i in 0..p.n_real {
-        let mi = p.m[i];
+        let qi = q(i);
         sim.grid.for_each_within(&p.x[i], 2.0 * p.h[i], |j, _, _| {
-            if j < p.n_real && p.m[j] > best.0 * mi {
-                best = (p.m[j] / mi, p.mat[j], p.mat[i]);
+            if j < p.n_real && q(j) > best.0 * qi {
+                best = (q(j) / qi, p.mat[j], p.mat[i]);
             }
         });
     }
     best
+}
+
+/// The direction sector of `x` about the origin (see [`ShieldSample`]).
+fn sector<const D: usize>(x: &[f64; D]) -> usize {
+    let deg = |a: f64| a.to_degrees() + 180.0;
+    match D {
+        1 => usize::from(x[0] >= 0.0),
+        2 => (deg(x[1].atan2(x[0])) / 5.0) as usize,
+        _ => {
+            let r = crate::vector::norm2(x).sqrt().max(f64::MIN_POSITIVE);
+            let polar = (x[2] / r).clamp(-1.0, 1.0).acos().to_degrees();
+            let azimuth = deg(x[1].atan2(x[0]));
+            (polar / 10.0) as usize * 37 + (azimuth / 10.0) as usize
+        }
+    }
+}
+
+/// The shield sample of the current state, if the run holds an explosive and a liquid.
+pub fn shield_sample<const D: usize>(sim: &Simulation<D>) -> Option<ShieldSample> {
+    let p = &sim.particles;
+    let gas = sim.gas_materials();
+    let products: Vec<bool> = sim
+        .materials
+        .iter()
+        .map(|m| m.explosive.is_some())
+        .collect();
+    let n = match D {
+        1 => 2,
+        2 => 73,
+        _ => 19 * 37,
+    };
+    let (mut inner, mut outer) = (vec![f64::INFINITY; n], vec![f64::NEG_INFINITY; n]);
+    let (mut any_p, mut any_l) = (false, false);
+    for i in 0..p.n_real {
+        let m = p.mat[i] as usize;
+        let r = crate::vector::norm2(&p.x[i]).sqrt();
+        let k = sector(&p.x[i]).min(n - 1);
+        if products[m] {
+            outer[k] = outer[k].max(r);
+            any_p = true;
+        } else if !gas[m] {
+            inner[k] = inner[k].min(r);
+            any_l = true;
+        }
+    }
+    if !(any_p && any_l) {
+        return None;
+    }
+    let products_beyond = (0..p.n_real)
+        .filter(|&i| {
+            products[p.mat[i] as usize]
+                && crate::vector::norm2(&p.x[i]).sqrt() > inner[sector(&p.x[i]).min(n - 1)]
+        })
+        .count();
+    let penetration_m = inner
+        .iter()
+        .zip(&outer)
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .map(|(a, b)| b - a)
+        .fold(f64::NEG_INFINITY, f64::max);
+    Some(ShieldSample {
+        t: sim.t,
+        products_beyond,
+        penetration_m,
+    })
 }
 
 impl ResolutionSummary {
@@ -174,8 +289,18 @@ impl ResolutionSummary {
         count
     }
 
-    /// Takes a sample of the neighbour mass ratio.
+    /// Takes a sample of the neighbour mass and volume ratios.
     pub fn sample_ratio<const D: usize>(&mut self, sim: &Simulation<D>, names: &[String]) {
+        let (ratio, large, small) = max_neighbour_volume_ratio(sim);
+        if ratio > self.max_volume_ratio.ratio {
+            let name = |m: u16| names.get(m as usize).cloned().unwrap_or_default();
+            self.max_volume_ratio = VolumeRatio {
+                ratio,
+                t: sim.t,
+                large: name(large),
+                small: name(small),
+            };
+        }
         let (ratio, heavy, light) = max_neighbour_mass_ratio(sim);
         if ratio > self.max_neighbour_mass_ratio.ratio {
             let name = |m: u16| names.get(m as usize).cloned().unwrap_or_default();
@@ -314,5 +439,69 @@ shape = { type = "box", min = [0.0, 0.0], max = [0.2, 0.2] }
         assert!((ratio - 1000.0).abs() < 1e-9, "{ratio}");
         assert_eq!(s.materials[heavy as usize].name, "water");
         assert_eq!(s.materials[light as usize].name, "air");
+    }
+
+    /// A TNT square inside a water square inside air (one spacing, 2D quarter): no
+    /// products beyond the water's inner edge and a negative penetration (half a spacing
+    /// inside); a products particle moved into the water's middle is beyond the inner
+    /// edge of its sector, by its radius less that edge. The neighbour volume ratio is the
+    /// brute-force maximum.
+    #[test]
+    fn shield_sample_finds_products_past_the_water() {
+        let text = r#"name = "shield"
+dimension = 2
+[domain]
+min = [0.0, 0.0]
+max = [0.1, 0.1]
+[time]
+end = 1e-6
+[particles]
+spacing = 0.005
+[[regions]]
+material = "tnt"
+shape = { type = "box", min = [0.0, 0.0], max = [0.03, 0.03] }
+[[regions]]
+material = "water"
+shape = { type = "box", min = [0.0, 0.0], max = [0.06, 0.06] }
+[[regions]]
+material = "air"
+shape = { type = "box", min = [0.0, 0.0], max = [0.1, 0.1] }
+"#;
+        let src = CaseSource {
+            file: "shield.toml".into(),
+            text: text.into(),
+        };
+        let case = src.parse(&[]).unwrap();
+        let mut s = src.build::<2>(&case).unwrap().sim;
+        s.evaluate();
+        let a = shield_sample(&s).unwrap();
+        assert_eq!(a.products_beyond, 0);
+        assert!(a.penetration_m < 0.0, "{a:?}");
+        let p = &s.particles;
+        let vol = |i: usize| p.m[i] / p.rho[i];
+        let mut best = 1.0f64;
+        for i in 0..p.n_real {
+            for j in 0..p.n_real {
+                let r2: f64 = (0..2).map(|k| (p.x[i][k] - p.x[j][k]).powi(2)).sum();
+                if r2 < 4.0 * p.h[i] * p.h[i] {
+                    best = best.max(vol(j) / vol(i));
+                }
+            }
+        }
+        let (ratio, _, _) = max_neighbour_volume_ratio(&s);
+        assert_eq!(ratio, best);
+        // the products particle nearest the axis y = 0 at the charge's edge, moved to
+        // x = 0.0425 (the water's middle): beyond the edge at 0.0325 of its sector
+        let p = &mut s.particles;
+        let i = (0..p.n_real)
+            .filter(|&i| p.mat[i] == 0)
+            .max_by(|&i, &j| (p.x[i][0] - p.x[i][1]).total_cmp(&(p.x[j][0] - p.x[j][1])))
+            .unwrap();
+        p.x[i] = [0.0425, 0.0025];
+        let b = shield_sample(&s).unwrap();
+        assert_eq!(b.products_beyond, 1, "{b:?}");
+        let edge = (0.0325f64.powi(2) + 0.0025f64.powi(2)).sqrt();
+        let r = (0.0425f64.powi(2) + 0.0025f64.powi(2)).sqrt();
+        assert!((b.penetration_m - (r - edge)).abs() < 1e-12, "{b:?}");
     }
 }

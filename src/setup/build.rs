@@ -6,6 +6,7 @@
 use crate::engine::boundary::Plane;
 use crate::engine::integrate::Simulation;
 use crate::engine::particles::{Particles, Seed};
+use crate::engine::refine::{Resolution, SpacingField};
 use crate::engine::step_control::StepParams;
 use crate::physics::detonation::{self, Detonation};
 use crate::physics::kernel;
@@ -13,7 +14,7 @@ use crate::physics::material::Material;
 use crate::setup::case::CaseSource;
 use crate::setup::error::CaseError;
 use crate::setup::initial_state::deposit;
-use crate::setup::layout::{lattice_edges, stretched_edges};
+use crate::setup::layout::{graded_cells, graded_shell_edges, lattice_edges, stretched_edges};
 use crate::setup::memory;
 use crate::setup::schema::{face_axis, Case, Layout, Region, Time};
 use crate::vector::Vector;
@@ -121,17 +122,15 @@ impl CaseSource {
         let mut layouts = Vec::new();
         for (k, r) in case.regions.iter().enumerate() {
             let rho = r.rho.or(mats[mat_index(mats, &r.material)].rho0).unwrap();
-            layouts.push(self.cell_edges::<D>(case, k, rho, equal_mass)?);
+            layouts.push(self.sites::<D>(case, k, rho, equal_mass)?);
         }
-        let sites =
-            |edges: &Vec<Vec<f64>>| -> u64 { edges.iter().map(|e| e.len() as u64 - 1).product() };
-        let bound: u64 = layouts.iter().map(sites).sum();
+        let bound: u64 = layouts.iter().map(Sites::bound).sum();
         if memory::estimate(D, bound) <= avail {
             return Ok(());
         }
         let mut count = 0u64;
-        for (k, edges) in layouts.iter().enumerate() {
-            for_each_site::<D>(edges, |x, _| {
+        for (k, sites) in layouts.iter().enumerate() {
+            sites.for_each(|x, _| {
                 let r = &case.regions[k];
                 if r.shape.contains(x) && !case.regions[..k].iter().any(|q| q.shape.contains(x)) {
                     count += 1;
@@ -171,20 +170,15 @@ impl CaseSource {
         let rho = r.rho.or(mat.rho0).unwrap();
         let e = self.region_energy(k, r, mat, rho)?;
         let v = r.velocity.as_deref().map(arr::<D>).unwrap_or([0.0; D]);
-        let edges = self.cell_edges::<D>(case, k, rho, equal_mass)?;
-        let n: Vec<usize> = edges.iter().map(|e| e.len() - 1).collect();
-        let total: usize = n
-            .iter()
-            .try_fold(1usize, |a, &b| a.checked_mul(b))
-            .unwrap_or(usize::MAX);
-        if total > 50_000_000 {
+        let sites = self.sites::<D>(case, k, rho, equal_mass)?;
+        if sites.bound() > 50_000_000 {
             return Err(self.err(
                 &format!("regions[{k}].spacing"),
-                format!("{total} lattice sites; expected at most 5e7"),
+                format!("{} lattice sites; expected at most 5e7", sites.bound()),
             ));
         }
         let mut seeds = Vec::new();
-        for_each_site::<D>(&edges, |x, cell| {
+        sites.for_each(|x, cell| {
             let x = *x;
             if !r.shape.contains(&x) || case.regions[..k].iter().any(|q| q.shape.contains(&x)) {
                 return;
@@ -205,15 +199,14 @@ impl CaseSource {
         Ok(seeds)
     }
 
-    /// Per-axis cell edges of the layout of region `k` (of density `rho`) over its
-    /// bounding box.
-    fn cell_edges<const D: usize>(
+    /// The cells of the layout of region `k` (of density `rho`) over its bounding box.
+    fn sites<const D: usize>(
         &self,
         case: &Case,
         k: usize,
         rho: f64,
         equal_mass: Option<f64>,
-    ) -> Result<Vec<Vec<f64>>, CaseError> {
+    ) -> Result<Sites<D>, CaseError> {
         let r = &case.regions[k];
         // the shape's bounding box within the domain (a region may reach through a
         // symmetry face: the lattice then starts on the plane)
@@ -229,12 +222,16 @@ impl CaseSource {
                     .or_else(|| equal_mass.map(|m| kernel::root_d(m / rho, D)))
                     .or(case.particles.spacing)
                     .unwrap();
-                lattice_edges(&lo[..D], &hi[..D], spacing).ok_or_else(|| {
-                    self.err(
-                        &format!("regions[{k}].spacing"),
-                        format!("spacing {spacing:e} m gives too many lattice sites (at most 5e7)"),
-                    )
-                })
+                lattice_edges(&lo[..D], &hi[..D], spacing)
+                    .map(Sites::Tensor)
+                    .ok_or_else(|| {
+                        self.err(
+                            &format!("regions[{k}].spacing"),
+                            format!(
+                                "spacing {spacing:e} m gives too many lattice sites (at most 5e7)"
+                            ),
+                        )
+                    })
             }
             Layout::Stretched {
                 origin,
@@ -252,7 +249,50 @@ impl CaseSource {
                         },
                     )
                 })
-                .collect(),
+                .collect::<Result<_, _>>()
+                .map(Sites::Tensor),
+            Layout::Graded { origin, breaks, .. } => {
+                let field = r.layout.field().expect("a graded layout");
+                let end = (0..D).map(|a| hi[a] - origin[a]).fold(0.0, f64::max);
+                let too_many = || {
+                    self.err(
+                        &format!("regions[{k}].layout.spacing"),
+                        "the graded layout needs more than 1e7 shells or 5e7 cells",
+                    )
+                };
+                let edges = graded_shell_edges(&field, breaks, end).ok_or_else(too_many)?;
+                // a bound on the cells before they are made: the orthant's volume over the
+                // smallest cell
+                let smallest = field.spacing.min(field.outer_spacing);
+                if (end / smallest).powi(D as i32) > 5.0e7 {
+                    return Err(too_many());
+                }
+                Ok(Sites::Cells(graded_cells::<D>(origin, &edges)))
+            }
+        }
+    }
+}
+
+/// The cells of a region's layout: a tensor grid (per-axis edges) or a list of cells.
+enum Sites<const D: usize> {
+    Tensor(Vec<Vec<f64>>),
+    Cells(Vec<([f64; D], f64)>),
+}
+
+impl<const D: usize> Sites<D> {
+    /// The number of cells (a bound on the particles the region gets).
+    fn bound(&self) -> u64 {
+        match self {
+            Sites::Tensor(edges) => edges.iter().map(|e| e.len() as u64 - 1).product(),
+            Sites::Cells(c) => c.len() as u64,
+        }
+    }
+
+    /// Calls `f(centre, cell volume)` for every cell.
+    fn for_each(&self, mut f: impl FnMut(&[f64; D], f64)) {
+        match self {
+            Sites::Tensor(edges) => for_each_site::<D>(edges, f),
+            Sites::Cells(c) => c.iter().for_each(|(x, v)| f(x, *v)),
         }
     }
 }
@@ -360,7 +400,45 @@ fn simulation<const D: usize>(
         planes,
     );
     sim.set_geometry(case.geometry);
+    sim.refine = case.refine;
+    sim.resolution = resolution(case);
     sim
+}
+
+/// The target volumes of the volume-adaptive gas: `refine.spacing` as a uniform field,
+/// else the field of the first graded layout, else the one spacing of the lattice
+/// regions (none when they have several; the validation refuses `refine.split` then).
+pub(crate) fn resolution(case: &Case) -> Option<Resolution> {
+    let d = case.dimension;
+    if let Some(w) = case.refine.spacing {
+        return Some(Resolution {
+            field: SpacingField::uniform(w),
+            origin: case.domain.min.clone(),
+        });
+    }
+    if let Some((r, f)) = case
+        .regions
+        .iter()
+        .find_map(|r| r.layout.field().map(|f| (r, f)))
+    {
+        let Layout::Graded { origin, .. } = &r.layout else {
+            unreachable!("only a graded layout has a field")
+        };
+        return Some(Resolution {
+            field: f,
+            origin: origin.clone(),
+        });
+    }
+    let mut spacings = case
+        .regions
+        .iter()
+        .filter(|r| matches!(r.layout, Layout::Lattice))
+        .map(|r| r.spacing.or(case.particles.spacing));
+    let first = spacings.next()??;
+    spacings.all(|s| s == Some(first)).then(|| Resolution {
+        field: SpacingField::uniform(first),
+        origin: vec![0.0; d],
+    })
 }
 
 /// Snapshot times, s: `output_times` before the end, every `output_every`, and the end,

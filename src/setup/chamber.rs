@@ -9,8 +9,10 @@
 
 use crate::engine::boundary::FaceKind;
 use crate::physics::detonation::Detonation;
-use crate::setup::layout::stretched_edges;
-use crate::setup::schema::{ChamberSpec, Domain, Gauge, Initiation, Layout, Region, Shape};
+use crate::setup::layout::{graded_shell_edges, stretched_edges, SpacingField};
+use crate::setup::schema::{
+    ChamberLayout, ChamberSpec, Domain, Gauge, Initiation, Layout, Region, Shape,
+};
 use std::collections::BTreeMap;
 
 /// The paper's observation points (Table 3), m.
@@ -62,6 +64,35 @@ impl ChamberSpec {
             self.half_side,
         )
         .unwrap_or_default()
+    }
+
+    /// The spacing at the walls of the graded layout, m.
+    pub fn wall_spacing(&self) -> f64 {
+        self.half_side / self.cells as f64
+    }
+
+    /// L-infinity radius of the graded layout's core (the outermost layer plus the air
+    /// margin), m, at most the half side.
+    pub fn core_edge(&self) -> f64 {
+        (self.shield_edge() + self.margin * self.charge).min(self.half_side)
+    }
+
+    /// The spacing field the graded layout shares between every material (docs/chamber.md
+    /// section 2).
+    pub fn field(&self) -> SpacingField {
+        let outer = self.wall_spacing();
+        SpacingField {
+            spacing: outer / self.core_refine,
+            core: self.core_edge(),
+            outer: self.half_side,
+            outer_spacing: outer,
+        }
+    }
+
+    /// Shell edges of the graded layout (L-infinity radii, m, from the origin to L): the
+    /// field's progression with every interface moved to its nearest edge.
+    pub fn shell_edges(&self) -> Vec<f64> {
+        graded_shell_edges(&self.field(), &self.breaks(), self.half_side).unwrap_or_default()
     }
 
     /// Coordinates that must be cell edges: the charge, gap and shield surfaces, the wall.
@@ -142,6 +173,41 @@ impl ChamberSpec {
                 format!("expected a growth factor in [1, 1.2], got {}", self.factor),
             ));
         }
+        if !(self.core_refine >= 1.0 && self.core_refine <= 64.0) {
+            return Err((
+                "chamber.core_refine",
+                format!(
+                    "expected a ratio of the wall spacing to the core's in [1, 64], got {}",
+                    self.core_refine
+                ),
+            ));
+        }
+        if !(self.margin >= 0.0 && self.margin.is_finite()) {
+            return Err((
+                "chamber.margin",
+                format!(
+                    "expected a thickness >= 0 in units of chamber.charge, got {}",
+                    self.margin
+                ),
+            ));
+        }
+        if self.layout == ChamberLayout::Graded {
+            // the refinements of one material belong to the paper's grid
+            for (key, k) in [
+                ("chamber.charge_refine", self.charge_refine),
+                ("chamber.shield_refine", self.shield_refine),
+            ] {
+                if k != 1 {
+                    return Err((
+                        key,
+                        format!(
+                            "{key} refines one material of layout = \"paper\"; layout = \
+                             \"graded\" gives every material one spacing (core_refine, margin)"
+                        ),
+                    ));
+                }
+            }
+        }
         if self.walls == FaceKind::Open {
             return Err((
                 "chamber.walls",
@@ -166,11 +232,24 @@ impl ChamberSpec {
             max: vec![l; d],
             faces,
         };
-        let layout = Layout::Stretched {
-            origin: vec![0.0; d],
-            spacing: self.first_cell(),
-            factor: self.factor,
-            breaks: self.breaks(),
+        let graded = self.layout == ChamberLayout::Graded;
+        let layout = if graded {
+            let f = self.field();
+            Layout::Graded {
+                origin: vec![0.0; d],
+                spacing: f.spacing,
+                core: f.core,
+                outer: f.outer,
+                outer_spacing: f.outer_spacing,
+                breaks: self.breaks(),
+            }
+        } else {
+            Layout::Stretched {
+                origin: vec![0.0; d],
+                spacing: self.first_cell(),
+                factor: self.factor,
+                breaks: self.breaks(),
+            }
         };
         let square = |s: f64| Shape::Box {
             min: vec![0.0; d],
@@ -192,7 +271,7 @@ impl ChamberSpec {
         };
         // regions in priority order: a cell inside an earlier region is not filled again
         let mut charge = region("charge", &self.explosive, self.charge);
-        if self.charge_refine > 1 {
+        if self.charge_refine > 1 && !graded {
             let k = self.charge_refine as f64;
             charge.layout = Layout::Stretched {
                 origin: vec![0.0; d],
@@ -214,7 +293,7 @@ impl ChamberSpec {
         }
         if self.water > 0.0 {
             let mut shield = region("shield", &self.shield, self.shield_edge());
-            if self.shield_refine > 1 {
+            if self.shield_refine > 1 && !graded {
                 // the refined progression, with edges on the charge, the gap and the
                 // shield surfaces (the charge region, earlier, keeps its own cells)
                 let k = self.shield_refine as f64;
@@ -285,6 +364,48 @@ mod tests {
             for w in e.windows(3) {
                 let r = (w[2] - w[1]) / (w[1] - w[0]);
                 assert!(r > 0.8 && r < 1.25, "ratio {r}");
+            }
+        }
+    }
+
+    /// The shells follow the spacing field: the core's spacing inside the core (each
+    /// layer a whole number of shells of nearly that width), widths growing outward by at
+    /// most the field's slope beyond it, every interface and the wall on an edge; the
+    /// cells tile the quarter (their areas sum to L^2) with nearly square cells.
+    #[test]
+    fn shells_follow_the_field_and_put_every_interface_on_an_edge() {
+        for (gap, water) in [(0.0, 0.0), (0.0, 0.4), (0.0, 1.0), (0.0, 1.8), (1.0, 2.0)] {
+            for cells in [50, 71, 100] {
+                let c = ChamberSpec {
+                    gap,
+                    water,
+                    cells,
+                    layout: ChamberLayout::Graded,
+                    ..Default::default()
+                };
+                let e = c.shell_edges();
+                let f = c.field();
+                for b in c.breaks() {
+                    assert!(e.iter().any(|&x| (x - b).abs() < 1e-12), "{b} not an edge");
+                }
+                let slope = (f.outer_spacing - f.spacing) / (f.outer - f.core);
+                for w in e.windows(3) {
+                    let (w1, w2) = (w[1] - w[0], w[2] - w[1]);
+                    // the width against the field at the shell's middle: within the
+                    // rounding of a layer to whole shells (at most a half shell over the
+                    // layer's few shells)
+                    let target = f.at(0.5 * (w[1] + w[2]));
+                    assert!((w2 / target - 1.0).abs() < 0.2, "{w2} vs {target}");
+                    // neighbouring shells: at most the slope's growth and that rounding
+                    let r = w2 / w1;
+                    assert!(r < (1.0 + slope) * 1.2 && r > 1.0 / 1.2, "ratio {r}");
+                }
+                let cells2 = crate::setup::layout::graded_cells::<2>(&[0.0, 0.0], &e);
+                let area: f64 = cells2.iter().map(|c| c.1).sum();
+                assert!((area - 0.25).abs() < 1e-12, "area {area}");
+                // the field: the core's spacing L / (cells core_refine), the wall's L / cells
+                assert!((f.spacing - 0.5 / (cells as f64 * 4.0)).abs() < 1e-15);
+                assert!((f.outer_spacing - 0.5 / cells as f64).abs() < 1e-15);
             }
         }
     }

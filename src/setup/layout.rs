@@ -110,6 +110,99 @@ pub(crate) fn stretched_edges(
     Some(down)
 }
 
+pub use crate::engine::refine::SpacingField;
+
+/// The shell edges (L-infinity radii, m, from 0 to at least `end`) of a graded layout: the
+/// natural progression `r_{k+1} = r_k + w(r_k + w/2)` of the field `w` (the width taken at
+/// the shell's middle, by one fixed-point step), with every break moved onto its nearest
+/// edge and the shells between two breaks scaled to fill them exactly. `None` when more
+/// than 1e7 shells would be needed.
+pub(crate) fn graded_shell_edges(
+    field: &SpacingField,
+    breaks: &[f64],
+    end: f64,
+) -> Option<Vec<f64>> {
+    const MAX_SHELLS: usize = 10_000_000;
+    let mut ahead: Vec<f64> = breaks.iter().copied().filter(|&b| b > 0.0).collect();
+    ahead.push(end);
+    ahead.sort_by(f64::total_cmp);
+    ahead.dedup();
+    let last = *ahead.last().unwrap();
+    // the natural edges, past the last break
+    let mut natural = vec![0.0f64];
+    while *natural.last().unwrap() < last * (1.0 + 1e-12) + field.at(last) {
+        let r = *natural.last().unwrap();
+        let w0 = field.at(r);
+        let w = field.at(r + 0.5 * w0);
+        if !(w > 0.0) || natural.len() > MAX_SHELLS {
+            return None;
+        }
+        natural.push(r + w);
+    }
+    let mut edges = vec![0.0];
+    let mut k_prev = 0usize;
+    for b in ahead {
+        // the natural edge nearest to b, at least one shell after the previous break
+        let k = (k_prev + 1..natural.len())
+            .min_by(|&i, &j| (natural[i] - b).abs().total_cmp(&(natural[j] - b).abs()))?;
+        let a = *edges.last().unwrap();
+        let (na, nb) = (natural[k_prev], natural[k]);
+        let s = (b - a) / (nb - na);
+        for &e in &natural[k_prev + 1..k] {
+            edges.push(a + s * (e - na));
+        }
+        edges.push(b);
+        k_prev = k;
+    }
+    Some(edges)
+}
+
+/// The cells of a graded layout with its corner at `origin` filling the positive orthant
+/// out to the L-infinity radius `end` (the last of `edges`), as `(centre, volume)`: the
+/// shell between the radii `r_k` and `r_{k+1}` (width `w`) is cut into `D` boxes, box `a`
+/// holding the points whose largest coordinate index at or beyond `r_k` is `a` (`x_a` in
+/// `[r_k, r_{k+1})`, `x_b < r_k` for `b > a`, `x_b < r_{k+1}` for `b < a`), and each box
+/// into `round(length / w)` cells along each of its other axes. A run of shells of equal
+/// width is therefore the uniform lattice of that width.
+pub(crate) fn graded_cells<const D: usize>(origin: &[f64], edges: &[f64]) -> Vec<([f64; D], f64)> {
+    let mut cells = Vec::new();
+    for s in edges.windows(2) {
+        let (r0, r1) = (s[0], s[1]);
+        let w = r1 - r0;
+        for a in 0..D {
+            // per axis: the interval of this box
+            let span: [(f64, f64); D] = std::array::from_fn(|b| match b.cmp(&a) {
+                std::cmp::Ordering::Equal => (r0, r1),
+                std::cmp::Ordering::Greater => (0.0, r0),
+                std::cmp::Ordering::Less => (0.0, r1),
+            });
+            if span.iter().any(|&(lo, hi)| !(hi > lo)) {
+                continue;
+            }
+            let n: [usize; D] = std::array::from_fn(|b| {
+                if b == a {
+                    1
+                } else {
+                    ((span[b].1 - span[b].0) / w).round().max(1.0) as usize
+                }
+            });
+            let widths: [f64; D] = std::array::from_fn(|b| (span[b].1 - span[b].0) / n[b] as f64);
+            let vol: f64 = widths.iter().product();
+            let total: usize = n.iter().product();
+            for mut idx in 0..total {
+                let mut x = [0.0; D];
+                for b in 0..D {
+                    let i = idx % n[b];
+                    idx /= n[b];
+                    x[b] = origin[b] + span[b].0 + (i as f64 + 0.5) * widths[b];
+                }
+                cells.push((x, vol));
+            }
+        }
+    }
+    cells
+}
+
 impl Shape {
     /// Whether the point `x` lies inside: `min <= x < max` for a box, `r < radius` for a
     /// ball, `inner <= r < outer` for a shell.

@@ -34,6 +34,10 @@ pub struct Case {
     pub smoothing: SmoothingParams,
     #[serde(default)]
     pub particles: ParticleSpec,
+    /// Volume-adaptive gas: gas particles split as they expand beyond the layout's target
+    /// volume ([`crate::engine::refine`]).
+    #[serde(default)]
+    pub refine: crate::engine::refine::RefineParams,
     /// Materials defined or overridden by the case (built-ins: `tnt`, `water`, `water_mg`,
     /// `air`, `inert`, `water_sg`). For a built-in name the given keys replace the built-in ones.
     #[serde(default)]
@@ -198,6 +202,46 @@ pub enum Layout {
         #[serde(default)]
         breaks: Vec<f64>,
     },
+    /// Concentric square (cubic) shells about the corner `origin`, filling the positive
+    /// orthant from it, whose width follows a spacing field: `spacing` up to the
+    /// L-infinity radius `core`, growing linearly to `outer_spacing` at `outer`, constant
+    /// beyond (docs/chamber.md section 2). Each shell is tiled with nearly square cells of
+    /// its width, so that the particles of every material have the spacing of the field
+    /// where they sit; a run of shells of equal width is a uniform lattice. Particles at
+    /// the cell centres, mass = rho x cell volume.
+    Graded {
+        origin: Vec<f64>,
+        spacing: f64,
+        core: f64,
+        outer: f64,
+        outer_spacing: f64,
+        /// L-infinity radii (m, from the origin) that must be shell edges: material
+        /// interfaces and the wall. Give the same breaks to every region that shares the
+        /// layout.
+        #[serde(default)]
+        breaks: Vec<f64>,
+    },
+}
+
+impl Layout {
+    /// The spacing field of a graded layout.
+    pub fn field(&self) -> Option<crate::setup::layout::SpacingField> {
+        match self {
+            Layout::Graded {
+                spacing,
+                core,
+                outer,
+                outer_spacing,
+                ..
+            } => Some(crate::setup::layout::SpacingField {
+                spacing: *spacing,
+                core: *core,
+                outer: *outer,
+                outer_spacing: *outer_spacing,
+            }),
+            _ => None,
+        }
+    }
 }
 
 /// Geometric shapes of regions.
@@ -286,10 +330,22 @@ pub struct ChamberSpec {
     pub gap: f64,
     /// Water shield thickness, in units of `charge` (paper: 0.4-1.8; 0 = no water).
     pub water: f64,
-    /// Cells per axis of the quarter (paper: 100).
+    /// Cells per axis of the quarter (paper: 100). With `layout = "graded"`: the spacing at
+    /// the walls is `half_side / cells` and the core's `half_side / (cells core_refine)`,
+    /// so that every spacing scales with `1 / cells`.
     pub cells: usize,
-    /// Growth factor of the cell width per cell away from the origin (paper: 1.01).
+    /// Growth factor of the cell width per cell away from the origin (paper: 1.01; the
+    /// paper's layout only).
     pub factor: f64,
+    /// The particle layout: the paper's tensor grid (`paper`, default) or one spacing
+    /// field for every material (`graded`, docs/chamber.md section 2).
+    pub layout: ChamberLayout,
+    /// Graded layout: how many times finer the core (charge, gap, shield and `margin` of
+    /// air) is than the walls; the spacing grows linearly from the core's edge to the walls.
+    pub core_refine: f64,
+    /// Graded layout: air beyond the outermost layer (charge, gap or shield) kept at the
+    /// core's spacing, in units of `charge`.
+    pub margin: f64,
     /// Explosive material.
     pub explosive: String,
     /// Shield material (`water` = polynomial EOS of eqs. (7)-(8), `water_mg` = eq. (6)).
@@ -310,13 +366,26 @@ pub struct ChamberSpec {
     /// Beyond the paper: each charge cell split into `charge_refine` x `charge_refine`
     /// particles (a progression with `first_cell / k` and `factor^(1/k)`, ending on the
     /// charge surface), so that a products particle is not ~1330 times heavier than the
-    /// air particles it expands among (1 = the paper's layout).
+    /// air particles it expands among (1 = the paper's layout; the paper's layout only).
     pub charge_refine: usize,
     /// Beyond the paper: each water-shield cell split into `shield_refine` per axis in the
     /// same way (a progression ending on the charge and the shield surfaces), so that the
     /// shield is not a layer of a few water particles several times larger than the
-    /// products particles beside it (1 = the paper's layout).
+    /// products particles beside it (1 = the paper's layout; the paper's layout only).
     pub shield_refine: usize,
+}
+
+/// The particle layout of a chamber (docs/chamber.md section 2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ChamberLayout {
+    /// The paper's tensor grid, geometric by `factor` from the origin, one particle per
+    /// cell (a material refined by `charge_refine` / `shield_refine`).
+    #[default]
+    Paper,
+    /// Concentric shells of one spacing field for every material: `core_refine` times
+    /// finer than the walls in the core, growing linearly to the walls.
+    Graded,
 }
 
 /// How the charge is initiated.
@@ -338,6 +407,9 @@ impl Default for ChamberSpec {
             water: 0.0,
             cells: 100,
             factor: 1.01,
+            layout: ChamberLayout::Paper,
+            core_refine: 4.0,
+            margin: 1.0,
             explosive: "tnt".into(),
             shield: "water".into(),
             gas: "air".into(),

@@ -96,6 +96,7 @@ impl CaseSource {
             self.check_region(c, k, r, &mats)?;
         }
         self.check_blast(c)?;
+        self.check_refine(c)?;
         let seg = c.wall_loads.segment;
         if !(seg >= 0.0 && seg.is_finite()) {
             return Err(self.err(
@@ -111,6 +112,58 @@ impl CaseSource {
             ));
         }
         self.check_gauges(c, &mats)
+    }
+
+    /// `[refine]`: the split ratio, the growth bound, the target spacing, and a case that
+    /// can split (a target field, one global step, planar geometry).
+    fn check_refine(&self, c: &Case) -> Result<(), CaseError> {
+        let r = &c.refine;
+        if !(r.ratio > 1.0 && r.ratio.is_finite()) {
+            return Err(self.err(
+                "refine.ratio",
+                format!("expected a volume ratio > 1 (default 2), got {}", r.ratio),
+            ));
+        }
+        if !(r.max_growth >= 1.0 && r.max_growth.is_finite()) {
+            return Err(self.err(
+                "refine.max_growth",
+                format!(
+                    "expected a multiple >= 1 of the initial particle count, got {}",
+                    r.max_growth
+                ),
+            ));
+        }
+        if let Some(w) = r.spacing {
+            if !(w > 0.0 && w.is_finite()) {
+                return Err(self.err(
+                    "refine.spacing",
+                    format!("expected a positive spacing in m, got {w}"),
+                ));
+            }
+        }
+        if !r.split {
+            return Ok(());
+        }
+        if c.geometry != crate::physics::scheme::Geometry::Planar {
+            return Err(self.err(
+                "refine.split",
+                "splitting needs planar geometry (a quasi-1D particle stands for a shell)",
+            ));
+        }
+        if c.time.levels > 0 {
+            return Err(self.err(
+                "refine.split",
+                "splitting needs one global time step (time.levels = 0)",
+            ));
+        }
+        if crate::setup::build::resolution(c).is_none() {
+            return Err(self.err(
+                "refine.split",
+                "no target volume: give refine.spacing, a graded layout, or one spacing for \
+                 every lattice region",
+            ));
+        }
+        Ok(())
     }
 
     /// A vector of `d` finite components.
@@ -505,6 +558,47 @@ impl CaseSource {
                 ));
             }
         }
+        if let Layout::Graded {
+            origin,
+            spacing,
+            core,
+            outer,
+            outer_spacing,
+            breaks,
+        } = &r.layout
+        {
+            if breaks.iter().any(|b| !b.is_finite()) {
+                return Err(self.err(&key("layout.breaks"), "expected finite numbers (m)"));
+            }
+            self.check_vector(d, &key("layout.origin"), origin)?;
+            if !(*spacing > 0.0 && spacing.is_finite()) {
+                return Err(self.err(
+                    &key("layout.spacing"),
+                    format!("expected a positive spacing in m, got {spacing}"),
+                ));
+            }
+            if !(*outer_spacing >= *spacing && outer_spacing.is_finite()) {
+                return Err(self.err(
+                    &key("layout.outer_spacing"),
+                    format!(
+                        "expected a spacing in m at least layout.spacing ({spacing}), got \
+                         {outer_spacing}"
+                    ),
+                ));
+            }
+            if !(*core >= 0.0 && core.is_finite()) {
+                return Err(self.err(
+                    &key("layout.core"),
+                    format!("expected a radius >= 0 in m, got {core}"),
+                ));
+            }
+            if !(*outer >= *core && outer.is_finite()) {
+                return Err(self.err(
+                    &key("layout.outer"),
+                    format!("expected a radius in m at least layout.core ({core}), got {outer}"),
+                ));
+            }
+        }
         Ok(())
     }
 
@@ -558,7 +652,6 @@ mod tests {
     fn removed_options_are_refused_by_name() {
         let s = CaseSource::resolve("chamber-air").unwrap();
         for o in [
-            "refine.split=true",
             "smoothing.volume_floor=true",
             "scheme.continuity=mixed",
             "scheme.momentum=symmetric",
@@ -579,6 +672,23 @@ mod tests {
         for bad in ["hybrid", "number"] {
             let e = s.parse(&[format!("scheme.density={bad}")]).unwrap_err();
             assert!(e.to_string().contains("density"), "{e}");
+        }
+        // splitting needs a target volume: the paper's grid has none, the graded layout one
+        let e = s.parse(&["refine.split=true".into()]).unwrap_err();
+        assert_eq!(e.key, "refine.split", "{e}");
+        let graded = [
+            "refine.split=true".into(),
+            "chamber.layout=graded".into(),
+            "chamber.charge_refine=1".into(),
+        ];
+        assert!(s.parse(&graded).is_ok());
+        for (o, key) in [
+            ("refine.ratio=1", "refine.ratio"),
+            ("refine.max_growth=0.5", "refine.max_growth"),
+            ("refine.spacing=-1", "refine.spacing"),
+        ] {
+            let e = s.parse(&[o.into()]).unwrap_err();
+            assert_eq!(e.key, key, "{e}");
         }
     }
 

@@ -185,3 +185,83 @@ fn refined_charge_keeps_its_mass() {
     let m = b.sim.mass_by_material()[tnt];
     assert!((m - 1630.0 * 0.025 * 0.025).abs() < 1e-12);
 }
+
+/// The graded layout (`chamber.layout = "graded"`): the layers' masses are those of their
+/// geometry (every interface on a shell edge), the charge is a square lattice at the
+/// core's spacing, and every particle, whatever its material, has the volume of the
+/// spacing field where it sits (within the rounding of the shells to whole cells), so that
+/// neighbours' volumes differ by less than a factor 2 (checked over every pair within the
+/// kernel support, brute force).
+#[test]
+fn graded_chamber_puts_every_material_on_one_field() {
+    let s = chamber();
+    for (gap, w, cells) in [
+        (0.0, 0.4, 50),
+        (0.0, 1.0, 50),
+        (0.0, 1.8, 50),
+        (1.0, 1.0, 50),
+        (1.0, 2.0, 71),
+        (0.0, 1.0, 100),
+    ] {
+        let c = s
+            .parse(&[
+                "chamber.charge_refine=1".into(),
+                "chamber.layout=graded".into(),
+                format!("chamber.gap={gap}"),
+                format!("chamber.water={w}"),
+                format!("chamber.cells={cells}"),
+            ])
+            .unwrap();
+        let b = s.build::<2>(&c).unwrap();
+        let p = &b.sim.particles;
+        let m = b.sim.mass_by_material();
+        let names: Vec<&str> = b.sim.materials.iter().map(|m| m.name.as_str()).collect();
+        let mass = |n: &str| m[names.iter().position(|&x| x == n).unwrap()];
+        let a = 0.025;
+        let (inner, edge) = (a * (1.0 + gap), a * (1.0 + gap + w));
+        assert!((mass("tnt") - 1630.0 * a * a).abs() < 1e-12);
+        let water = 1000.0 * (edge * edge - inner * inner);
+        assert!((mass("water") - water).abs() < 1e-12 * water.max(1.0));
+        // the gas fills the rest of the 0.5 m x 0.5 m quarter at 1 kg/m^3
+        assert!((mass("air") - (0.25 - edge * edge + inner * inner - a * a)).abs() < 1e-12);
+        let field = c.chamber.clone().unwrap().field();
+        let tnt = index(&b, "tnt") as u16;
+        let n_tnt = p.mat[..p.n_real].iter().filter(|&&m| m == tnt).count();
+        let side = (a / field.spacing).round() as usize;
+        assert_eq!(n_tnt, side * side, "gap {gap} water {w} cells {cells}");
+        let vol = |i: usize| p.m[i] / p.rho[i];
+        for i in 0..p.n_real {
+            let r = p.x[i][0].max(p.x[i][1]);
+            let target = field.at(r).powi(2);
+            assert!(
+                (vol(i) / target - 1.0).abs() < 0.45,
+                "particle {i} at {:?}: volume {} vs the field's {target}",
+                p.x[i],
+                vol(i)
+            );
+        }
+        let mut worst = 1.0f64;
+        for i in 0..p.n_real {
+            for j in 0..p.n_real {
+                let d2 = (p.x[i][0] - p.x[j][0]).powi(2) + (p.x[i][1] - p.x[j][1]).powi(2);
+                if d2 < (2.0 * p.h[i]).powi(2) {
+                    worst = worst.max(vol(i) / vol(j));
+                }
+            }
+        }
+        assert!(
+            worst < 2.0,
+            "gap {gap} water {w} cells {cells}: ratio {worst}"
+        );
+    }
+    // the refinements of one material belong to the paper's grid
+    let e = s.parse(&["chamber.layout=graded".into()]).unwrap_err();
+    assert_eq!(e.key, "chamber.charge_refine", "{e}");
+    let e = s
+        .parse(&[
+            "chamber.charge_refine=1".into(),
+            "chamber.core_refine=0.5".into(),
+        ])
+        .unwrap_err();
+    assert_eq!(e.key, "chamber.core_refine", "{e}");
+}

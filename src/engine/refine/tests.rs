@@ -1,0 +1,123 @@
+use super::*;
+use crate::engine::boundary::FaceKind;
+
+fn seed(x: [f64; 2], m: f64, rho: f64) -> Seed<2> {
+    Seed {
+        x,
+        v: [3.0, -4.0],
+        m,
+        rho,
+        e: 2.5e5,
+        h: 0.02,
+        mat: 0,
+        t_burn: f64::INFINITY,
+    }
+}
+
+/// Totals of the real particles: mass, momentum, kinetic and internal energy, mass moment.
+fn totals(p: &Particles<2>) -> [f64; 7] {
+    let mut s = [0.0; 7];
+    for i in 0..p.n_real {
+        let v2 = p.v[i][0] * p.v[i][0] + p.v[i][1] * p.v[i][1];
+        s[0] += p.m[i];
+        s[1] += p.m[i] * p.v[i][0];
+        s[2] += p.m[i] * p.v[i][1];
+        s[3] += 0.5 * p.m[i] * v2;
+        s[4] += p.m[i] * p.e[i];
+        s[5] += p.m[i] * p.x[i][0];
+        s[6] += p.m[i] * p.x[i][1];
+    }
+    s
+}
+
+/// Splitting conserves mass, momentum, kinetic and internal energy and the centre of
+/// mass to round-off, keeps the fixed block after the real one with its identity, and
+/// the daughters tile the parent's volume with half its `h`.
+#[test]
+fn split_conserves_mass_momentum_energy_and_tiles_the_parent() {
+    let real = [seed([0.3, 0.3], 0.04, 1.0), seed([0.1, 0.2], 1e-4, 1.0)];
+    let fixed = [seed([0.9, 0.9], 7e-4, 2.0)];
+    let mut p = Particles::from_seeds(&real, &fixed);
+    let before = totals(&p);
+    let mut next = 3;
+    let added = split(&mut p, &[0], &[], 0.0, &mut next);
+    assert_eq!(added, 3);
+    assert_eq!((p.n_real, p.n_fixed_end, p.len()), (5, 6, 6));
+    let after = totals(&p);
+    for k in 0..7 {
+        assert!(
+            (after[k] - before[k]).abs() <= 1e-15 * before[k].abs().max(1e-12),
+            "total {k}: {} vs {}",
+            after[k],
+            before[k]
+        );
+    }
+    assert_eq!((p.id[5], p.m[5], p.x[5]), (2, 7e-4, [0.9, 0.9]));
+    let d: Vec<usize> = (0..p.n_real).filter(|&i| p.m[i] == 0.01).collect();
+    assert_eq!(d.len(), 4);
+    for &i in &d {
+        // the parent's volume 0.04 m^2 (side 0.2) in four 0.1 x 0.1 cells
+        assert!(((p.x[i][0] - 0.3).abs() - 0.05).abs() < 1e-12);
+        assert!(((p.x[i][1] - 0.3).abs() - 0.05).abs() < 1e-12);
+        assert_eq!(p.h[i], 0.01);
+        assert_eq!((p.rho[i], p.e[i], p.v[i]), (1.0, 2.5e5, [3.0, -4.0]));
+    }
+    let mut ids = p.id.clone();
+    ids.sort();
+    assert_eq!(ids, vec![0, 1, 2, 3, 4, 5]);
+}
+
+/// A parent on a symmetry plane has its daughters shifted inside it, and beside a wall
+/// beyond the wall margin too.
+#[test]
+fn daughters_stay_inside_the_planes() {
+    let mut p = Particles::from_seeds(&[seed([0.0, 0.49], 0.04, 1.0)], &[]);
+    let planes = [
+        Plane {
+            axis: 0,
+            pos: 0.0,
+            upper: false,
+            kind: FaceKind::Symmetry,
+        },
+        Plane {
+            axis: 1,
+            pos: 0.5,
+            upper: true,
+            kind: FaceKind::Wall,
+        },
+    ];
+    split(&mut p, &[0], &planes, 0.01, &mut 1);
+    for x in &p.x {
+        // quarter side 0.05: at least 0.05 from x = 0, 0.06 below y = 0.5
+        assert!(x[0] >= 0.05 - 1e-12 && x[1] <= 0.44 + 1e-12, "{x:?}");
+    }
+}
+
+/// The candidates are the gas particles whose volume exceeds the ratio times the field's
+/// target where they sit (the field graded: a particle of the same volume splits in the
+/// core and not where the field is coarse).
+#[test]
+fn candidates_exceed_the_target_volume_of_the_field() {
+    let res = Resolution {
+        field: SpacingField {
+            spacing: 0.01,
+            core: 0.1,
+            outer: 0.5,
+            outer_spacing: 0.05,
+        },
+        origin: vec![0.0, 0.0],
+    };
+    assert_eq!(res.field.at(0.3), 0.03);
+    assert!((res.target_volume(&[0.3, -0.1]) - 9e-4).abs() < 1e-15);
+    // volumes 2.5e-4 m^2 (2.5 targets in the core) at x = 0.05 and x = 0.3
+    let seeds = [
+        seed([0.05, 0.0], 2.5e-4, 1.0),
+        seed([0.3, 0.0], 2.5e-4, 1.0),
+        seed([0.05, 0.01], 1.5e-4, 1.0),
+    ];
+    let mut p = Particles::from_seeds(&seeds, &[]);
+    assert_eq!(candidates(&p, &res, 2.0, &[true]), vec![0]);
+    assert!(candidates(&p, &res, 2.0, &[false]).is_empty());
+    p.rho[2] = 0.5; // expanded: 3e-4 m^2
+    assert_eq!(candidates(&p, &res, 2.0, &[true]), vec![0, 2]);
+}
