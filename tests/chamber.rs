@@ -420,3 +420,54 @@ fn chamber3d_without_water_settles_inside_the_energy_bracket() {
     assert!(b.within, "p_eq {:?} outside {} .. {}", e.p, b.low, b.high);
     walls_carry_the_gas_pressure(&s, "3D", 0.05);
 }
+
+/// The graded layout with volume-adaptive gas (`chamber.layout = "graded"`, `refine.split`;
+/// docs/chamber.md section 2): the contact shield 1.0 at 30 cells (core 4.2 mm) to 20 us,
+/// when the 25 mm water layer is intact. No products particle lies beyond the water's
+/// inner edge of its direction sector and none is stranded in the water; the gas has split
+/// (daughters made) and every material keeps its mass exactly through the splits (the
+/// summary's masses against the layer geometry); the energy is conserved within 0.5 %.
+#[test]
+fn graded_shield_holds_the_products_while_the_water_is_intact() {
+    let out = std::env::temp_dir().join(format!("blastsph-graded-{}", std::process::id()));
+    let src = CaseSource::resolve("chamber-contact").unwrap();
+    let points = vec![Point {
+        label: "graded".into(),
+        overrides: [
+            "chamber.cells=30",
+            "chamber.charge_refine=1",
+            "chamber.layout=graded",
+            "refine.split=true",
+            "time.end=2e-5",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+    }];
+    let s = sweep::run_all(&src, &points, &out, 1, 1, false, &NoObserver)
+        .unwrap()
+        .remove(0);
+    let _ = std::fs::remove_dir_all(&out);
+    assert_eq!(s.status, Status::Completed, "{:?}", s.error);
+    let shield = &s.resolution.shield;
+    println!("graded shield at 20 us: {shield:?}, {:?}", s.counters);
+    let last = shield.last().expect("a shield sample at the end");
+    assert!((last.t - 2e-5).abs() < 1e-9, "{last:?}");
+    assert_eq!(last.products_beyond, 0, "{last:?}");
+    assert!(last.penetration_m < 0.0, "{last:?}");
+    assert_eq!(s.resolution.stray_max.map_or(0, |x| x.count), 0);
+    assert!(s.counters.splits > 0, "no split: {:?}", s.counters);
+    let (a, edge) = (0.025, 0.05);
+    let m = &s.mass_by_material;
+    assert!((m["tnt"] - 1630.0 * a * a).abs() < 1e-12, "{m:?}");
+    assert!(
+        (m["water"] - 1000.0 * (edge * edge - a * a)).abs() < 1e-12,
+        "{m:?}"
+    );
+    assert!((m["air"] - (0.25 - edge * edge)).abs() < 1e-12, "{m:?}");
+    assert!(
+        s.energy_drift.abs() < 0.005,
+        "energy drift {}",
+        s.energy_drift
+    );
+}
