@@ -20,7 +20,7 @@ use crate::engine::boundary::{self, Plane, WallRepulsion};
 use crate::engine::neighbors::{self, Candidates, Grid, NeighbourList};
 use crate::engine::ordering;
 use crate::engine::particles::Particles;
-use crate::engine::refine::{self, RefineParams, Resolution};
+use crate::engine::refine::{RefineParams, Resolution};
 use crate::engine::smoothing::{self, SmoothingMode, SmoothingParams};
 use crate::engine::timebins::TimeBins;
 use crate::engine::timing::{Lap, PhaseTimes};
@@ -734,55 +734,6 @@ impl<const D: usize> Simulation<D> {
         Ok(dt)
     }
 
-    /// Splits the gas particles that have grown beyond the target volume of the layout
-    /// ([`crate::engine::refine`]; with `refine.split` and a resolution field, one global
-    /// step, planar geometry) and re-evaluates the rates at the new particles, so that the
-    /// next step opens on them; within `refine.max_growth` times the initial count.
-    fn refine_particles(&mut self) {
-        let Some(res) = &self.resolution else {
-            return;
-        };
-        if !self.refine.split
-            || self.stepping.levels > 0
-            || self.geometry != scheme::Geometry::Planar
-        {
-            return;
-        }
-        let p = &self.particles;
-        if self.counters.particles_initial == 0 {
-            self.counters.particles_initial = p.n_real as u64;
-        }
-        let gas = self.gas_materials();
-        let mut which = refine::candidates(p, res, self.refine.ratio, &gas);
-        if which.is_empty() {
-            return;
-        }
-        let room = (self.refine.max_growth * self.counters.particles_initial as f64) as usize;
-        let per = (1usize << D) - 1;
-        let allowed = room.saturating_sub(p.n_real) / per;
-        if which.len() > allowed {
-            self.counters.split_refused += (which.len() - allowed) as u64;
-            which.truncate(allowed);
-            if which.is_empty() {
-                return;
-            }
-        }
-        let mut next_id = p.id[..p.n_fixed_end].iter().copied().max().unwrap_or(0) + 1;
-        let margin = self.wall.range();
-        refine::split(
-            &mut self.particles,
-            &which,
-            &self.planes,
-            margin,
-            &mut next_id,
-        );
-        self.counters.splits += which.len() as u64;
-        let n = self.particles.n_real;
-        self.h_old = self.particles.h[..n].to_vec();
-        self.cands_valid = false;
-        self.evaluate();
-    }
-
     /// Sorts the real particles along the Morton curve of the cells of the neighbour grid
     /// ([`ordering`]), between the drift and the evaluation of a step of one global step,
     /// where the only state that spans the two is the particles, their half-step values,
@@ -1015,6 +966,7 @@ fn real_neighbours<'a, const D: usize>(
     })
 }
 
+mod refine_step;
 pub mod state;
 #[cfg(test)]
 mod tests;

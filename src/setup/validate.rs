@@ -523,7 +523,31 @@ impl CaseSource {
         Ok(())
     }
 
-    /// The layout of region `k`: its own spacing and a stretched grid's keys.
+    /// The keys a stretched and a graded layout of region `k` share: a finite origin of
+    /// `d` components, a positive spacing, finite breaks.
+    fn check_grid(
+        &self,
+        d: usize,
+        k: usize,
+        origin: &[f64],
+        spacing: f64,
+        breaks: &[f64],
+    ) -> Result<(), CaseError> {
+        let key = |f: &str| format!("regions[{k}].{f}");
+        if breaks.iter().any(|b| !b.is_finite()) {
+            return Err(self.err(&key("layout.breaks"), "expected finite numbers (m)"));
+        }
+        self.check_vector(d, &key("layout.origin"), origin)?;
+        if !(spacing > 0.0 && spacing.is_finite()) {
+            return Err(self.err(
+                &key("layout.spacing"),
+                format!("expected a positive spacing in m, got {spacing}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The layout of region `k`: its own spacing and a stretched or graded grid's keys.
     fn check_layout(&self, d: usize, k: usize, r: &Region) -> Result<(), CaseError> {
         let key = |f: &str| format!("regions[{k}].{f}");
         if let Some(sp) = r.spacing {
@@ -534,69 +558,54 @@ impl CaseSource {
                 ));
             }
         }
-        if let Layout::Stretched {
-            origin,
-            spacing,
-            factor,
-            breaks,
-        } = &r.layout
-        {
-            if breaks.iter().any(|b| !b.is_finite()) {
-                return Err(self.err(&key("layout.breaks"), "expected finite numbers (m)"));
+        match &r.layout {
+            Layout::Lattice => {}
+            Layout::Stretched {
+                origin,
+                spacing,
+                factor,
+                breaks,
+            } => {
+                self.check_grid(d, k, origin, *spacing, breaks)?;
+                if !(*factor >= 1.0 && *factor <= 2.0) {
+                    return Err(self.err(
+                        &key("layout.factor"),
+                        format!("expected a growth factor in [1, 2], got {factor}"),
+                    ));
+                }
             }
-            self.check_vector(d, &key("layout.origin"), origin)?;
-            if !(*spacing > 0.0 && spacing.is_finite()) {
-                return Err(self.err(
-                    &key("layout.spacing"),
-                    format!("expected a positive spacing in m, got {spacing}"),
-                ));
-            }
-            if !(*factor >= 1.0 && *factor <= 2.0) {
-                return Err(self.err(
-                    &key("layout.factor"),
-                    format!("expected a growth factor in [1, 2], got {factor}"),
-                ));
-            }
-        }
-        if let Layout::Graded {
-            origin,
-            spacing,
-            core,
-            outer,
-            outer_spacing,
-            breaks,
-        } = &r.layout
-        {
-            if breaks.iter().any(|b| !b.is_finite()) {
-                return Err(self.err(&key("layout.breaks"), "expected finite numbers (m)"));
-            }
-            self.check_vector(d, &key("layout.origin"), origin)?;
-            if !(*spacing > 0.0 && spacing.is_finite()) {
-                return Err(self.err(
-                    &key("layout.spacing"),
-                    format!("expected a positive spacing in m, got {spacing}"),
-                ));
-            }
-            if !(*outer_spacing >= *spacing && outer_spacing.is_finite()) {
-                return Err(self.err(
-                    &key("layout.outer_spacing"),
-                    format!(
-                        "expected a spacing in m at least layout.spacing ({spacing}), got \
-                         {outer_spacing}"
-                    ),
-                ));
-            }
-            if !(*core >= 0.0 && core.is_finite()) {
-                return Err(self.err(
-                    &key("layout.core"),
-                    format!("expected a radius >= 0 in m, got {core}"),
-                ));
-            }
-            if !(*outer >= *core && outer.is_finite()) {
-                return Err(self.err(
-                    &key("layout.outer"),
-                    format!("expected a radius in m at least layout.core ({core}), got {outer}"),
-                ));
+            Layout::Graded {
+                origin,
+                spacing,
+                core,
+                outer,
+                outer_spacing,
+                breaks,
+            } => {
+                self.check_grid(d, k, origin, *spacing, breaks)?;
+                if !(*outer_spacing >= *spacing && outer_spacing.is_finite()) {
+                    return Err(self.err(
+                        &key("layout.outer_spacing"),
+                        format!(
+                            "expected a spacing in m at least layout.spacing ({spacing}), got \
+                             {outer_spacing}"
+                        ),
+                    ));
+                }
+                if !(*core >= 0.0 && core.is_finite()) {
+                    return Err(self.err(
+                        &key("layout.core"),
+                        format!("expected a radius >= 0 in m, got {core}"),
+                    ));
+                }
+                if !(*outer >= *core && outer.is_finite()) {
+                    return Err(self.err(
+                        &key("layout.outer"),
+                        format!(
+                            "expected a radius in m at least layout.core ({core}), got {outer}"
+                        ),
+                    ));
+                }
             }
         }
         Ok(())

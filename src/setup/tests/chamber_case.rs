@@ -15,6 +15,26 @@ fn index(b: &Built<2>, name: &str) -> usize {
     b.sim.materials.iter().position(|m| m.name == name).unwrap()
 }
 
+/// The layers' masses of a built 2D chamber against their geometry (gap and water in
+/// units of the charge half-thickness 0.025 m): TNT at 1630 kg/m^3, the water shield at
+/// 1000, the gas filling the rest of the 0.5 m x 0.5 m quarter at 1 kg/m^3.
+fn assert_layer_masses(b: &Built<2>, gap: f64, w: f64, label: &str) {
+    let m = b.sim.mass_by_material();
+    let names: Vec<&str> = b.sim.materials.iter().map(|m| m.name.as_str()).collect();
+    let mass = |n: &str| m[names.iter().position(|&x| x == n).unwrap()];
+    let a = 0.025;
+    let (inner, edge) = (a * (1.0 + gap), a * (1.0 + gap + w));
+    assert!((mass("tnt") - 1630.0 * a * a).abs() < 1e-12, "{label}");
+    let water = 1000.0 * (edge * edge - inner * inner);
+    assert!(
+        (mass("water") - water).abs() < 1e-12 * water.max(1.0),
+        "{label}: {} vs {water}",
+        mass("water")
+    );
+    let air = 0.25 - edge * edge + inner * inner - a * a;
+    assert!((mass("air") - air).abs() < 1e-12, "{label}");
+}
+
 #[test]
 fn chamber_case_generates_exact_layers() {
     let s = chamber();
@@ -42,15 +62,7 @@ fn chamber_case_generates_exact_layers() {
             assert!(n_tnt >= refine * refine * tnt_cells / 2, "{n_tnt}");
             assert_eq!(b.sim.particles.n_real, 100 * 100 - tnt_cells + n_tnt);
         }
-        let m = b.sim.mass_by_material();
-        let names: Vec<&str> = b.sim.materials.iter().map(|m| m.name.as_str()).collect();
-        let mass = |n: &str| m[names.iter().position(|&x| x == n).unwrap()];
-        let (a, edge) = (0.025, 0.025 * (1.0 + w));
-        assert!((mass("tnt") - 1630.0 * a * a).abs() < 1e-12);
-        let water = 1000.0 * (edge * edge - a * a);
-        assert!((mass("water") - water).abs() < 1e-12 * water.max(1.0));
-        // the gas fills the rest of the 0.5 m x 0.5 m quarter at 1 kg/m^3
-        assert!((mass("air") - (0.25 - edge * edge)).abs() < 1e-12);
+        assert_layer_masses(&b, 0.0, w, &format!("water {w} refine {refine}"));
     }
 }
 
@@ -73,19 +85,7 @@ fn a_refined_shield_keeps_the_layer_masses() {
                 ])
                 .unwrap();
             let b = s.build::<2>(&c).unwrap();
-            let m = b.sim.mass_by_material();
-            let names: Vec<&str> = b.sim.materials.iter().map(|m| m.name.as_str()).collect();
-            let mass = |n: &str| m[names.iter().position(|&x| x == n).unwrap()];
-            let a = 0.025;
-            let (inner, edge) = (a * (1.0 + gap), a * (1.0 + gap + w));
-            assert!((mass("tnt") - 1630.0 * a * a).abs() < 1e-12);
-            let water = 1000.0 * (edge * edge - inner * inner);
-            assert!(
-                (mass("water") - water).abs() < 1e-12 * water,
-                "gap {gap} water {w} refine {k}: {} vs {water}",
-                mass("water")
-            );
-            assert!((mass("air") - (0.25 - edge * edge + inner * inner - a * a)).abs() < 1e-12);
+            assert_layer_masses(&b, gap, w, &format!("gap {gap} water {w} refine {k}"));
             let water_id = index(&b, "water") as u16;
             b.sim.particles.mat[..b.sim.particles.n_real]
                 .iter()
@@ -214,16 +214,8 @@ fn graded_chamber_puts_every_material_on_one_field() {
             .unwrap();
         let b = s.build::<2>(&c).unwrap();
         let p = &b.sim.particles;
-        let m = b.sim.mass_by_material();
-        let names: Vec<&str> = b.sim.materials.iter().map(|m| m.name.as_str()).collect();
-        let mass = |n: &str| m[names.iter().position(|&x| x == n).unwrap()];
+        assert_layer_masses(&b, gap, w, &format!("gap {gap} water {w} cells {cells}"));
         let a = 0.025;
-        let (inner, edge) = (a * (1.0 + gap), a * (1.0 + gap + w));
-        assert!((mass("tnt") - 1630.0 * a * a).abs() < 1e-12);
-        let water = 1000.0 * (edge * edge - inner * inner);
-        assert!((mass("water") - water).abs() < 1e-12 * water.max(1.0));
-        // the gas fills the rest of the 0.5 m x 0.5 m quarter at 1 kg/m^3
-        assert!((mass("air") - (0.25 - edge * edge + inner * inner - a * a)).abs() < 1e-12);
         let field = c.chamber.clone().unwrap().field();
         let tnt = index(&b, "tnt") as u16;
         let n_tnt = p.mat[..p.n_real].iter().filter(|&&m| m == tnt).count();
