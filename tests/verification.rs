@@ -1,7 +1,7 @@
 //! Verification against exact solutions (run with `cargo test --release`).
 
 use blastsph::exact::riemann::{Primitive, RiemannProblem};
-use blastsph::measure::summary::{SedovCheck, Verification};
+use blastsph::measure::summary::{SedovCheck, Summary, Verification};
 use blastsph::measure::verify;
 use blastsph::setup::case::CaseSource;
 
@@ -192,7 +192,12 @@ fn sedov_check(v: &Option<Verification>) -> &SedovCheck {
 /// computed in the project: shock radius within 3 % (2D) and 5 % (3D), and a density peak
 /// behind the shock well above the ambient density.
 fn sedov<const D: usize>(case: &str, tol: f64) {
-    let v = run_case::<D>(case, &[]).summary;
+    sedov_with::<D>(case, tol, &[]);
+}
+
+/// [`sedov`] with overrides.
+fn sedov_with<const D: usize>(case: &str, tol: f64, set: &[&str]) -> Summary {
+    let v = run_case::<D>(case, set).summary;
     let ver = sedov_check(&v.verification);
     let err = ver.r_shock_rel_error;
     let (rpk, rs) = (ver.r_peak_sph, ver.r_shock_sph);
@@ -205,12 +210,28 @@ fn sedov<const D: usize>(case: &str, tol: f64) {
         rpk < rs && peak > 2.5,
         "{case}: no density peak behind the shock"
     );
-    assert!(v.energy_drift.abs() < 0.005);
+    assert!(
+        v.energy_drift.abs() < 0.005,
+        "{case}: energy drift {}",
+        v.energy_drift
+    );
+    v
 }
 
 #[test]
 fn sedov2d_shock_radius_within_3_percent() {
     sedov::<2>("sedov2d", 0.03);
+}
+
+/// Sedov 2D with the volume-adaptive gas forced on (`refine.split`, the target its lattice
+/// spacing; `engine::refine`): the expanding core splits (a few hundred parents), and the
+/// shock radius stays within the unsplit test's 3 % and the energy within 0.5 %.
+#[test]
+#[ignore = "long verification suite, run by .ci/run (about 25 s)"]
+fn sedov2d_with_splitting_keeps_the_shock_radius_within_3_percent() {
+    let s = sedov_with::<2>("sedov2d", 0.03, &["refine.split=true"]);
+    println!("sedov2d split: {:?}", s.counters);
+    assert!(s.counters.splits > 100, "{:?}", s.counters);
 }
 
 #[test]

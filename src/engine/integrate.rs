@@ -401,6 +401,7 @@ impl<const D: usize> Simulation<D> {
             scheme::DensityMaterials {
                 gas: &gas,
                 rho0: &rho0,
+                mass_weighted: self.refine.split,
             },
             &mut self.floor,
             quasi_1d.then_some(&self.geo[..]),
