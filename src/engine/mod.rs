@@ -5,8 +5,9 @@
 //! two kinds of virtual particles: [`boundary`]), the adaptive smoothing length
 //! ([`smoothing`]) and the leapfrog integrator
 //! ([`integrate`]), which is the only place that advances time, with its step control
-//! ([`step_control`]), its quasi-1D bookkeeping ([`geometry`]) and the particles' order in
-//! memory ([`ordering`]).
+//! ([`step_control`]), its quasi-1D bookkeeping ([`geometry`]), the particles' order in
+//! memory ([`ordering`]) and the splitting of gas that outgrows the layout's resolution
+//! ([`refine`]).
 //!
 //! May use: [`crate::physics`] and [`crate::vector`]. Never setup, measure, output, job or
 //! the command line; it reports nothing to the terminal.
