@@ -672,6 +672,10 @@ impl<const D: usize> Simulation<D> {
         if !self.evaluated {
             self.evaluate();
         }
+        if self.step == 0 {
+            // a layout coarser than the target field is split before the first step
+            self.refine_particles();
+        }
         let mut lap = Lap::start();
         let (dt_stable, who, why) = self.stable_dt_limiter();
         self.collapsed(dt_stable, who, why)?;

@@ -14,6 +14,7 @@
 //! than the pattern allows (it is then shifted inside, [`split`]).
 
 use crate::engine::boundary::{FaceKind, Plane};
+use crate::engine::neighbors::NeighbourList;
 use crate::engine::particles::{Particles, Seed};
 use serde::{Deserialize, Serialize};
 
@@ -71,6 +72,23 @@ pub struct RefineParams {
     /// layout's field, else the spacing of its regions when they share one).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub spacing: Option<f64>,
+    /// Where the fine target applies ([`Target`]; default `liquid`).
+    pub target: Target,
+}
+
+/// Which gas is held at the field's spacing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Target {
+    /// Gas beside another material (a liquid, or the other gas) is held at the field's
+    /// spacing `w(x)`; each hop of neighbours further from every interface doubles the
+    /// target volume, up to the field's coarsest spacing (`outer_spacing`). So particles
+    /// of unlike materials meet at one volume, and a gas coarsens smoothly (a factor 2 in
+    /// volume per hop) inside itself, where it expands freely.
+    #[default]
+    Interface,
+    /// Every gas particle is held at the field's `w(x)` where it sits.
+    Field,
 }
 
 impl Default for RefineParams {
@@ -80,6 +98,7 @@ impl Default for RefineParams {
             ratio: 2.0,
             max_growth: 8.0,
             spacing: None,
+            target: Target::Interface,
         }
     }
 }
@@ -101,17 +120,89 @@ impl Resolution {
     }
 }
 
-/// Real gas particles (`gas[mat]`) whose volume exceeds `ratio` times their target volume.
+/// The number of neighbour hops of every real particle from the nearest interface,
+/// capped at `cap`: 1 for a particle with a neighbour in `nb` of another material (a real
+/// particle or a ghost; the fixed wall particles do not count), then one more per hop
+/// through the real particles' lists (`cap` sweeps at most; a particle without a list
+/// keeps `cap`).
+pub fn interface_hops<const D: usize>(p: &Particles<D>, nb: &NeighbourList, cap: u32) -> Vec<u32> {
+    let n = p.n_real;
+    let mut hops: Vec<u32> = (0..n)
+        .map(|i| {
+            let beside = nb.listed(i)
+                && nb.of(i).iter().any(|&j| {
+                    let j = j as usize;
+                    (j < n || j >= p.n_fixed_end) && p.mat[j] != p.mat[i]
+                });
+            if beside {
+                1
+            } else {
+                cap
+            }
+        })
+        .collect();
+    for _ in 1..cap {
+        let mut changed = false;
+        for i in 0..n {
+            if hops[i] <= 2 || !nb.listed(i) {
+                continue;
+            }
+            let best = nb
+                .of(i)
+                .iter()
+                .filter(|&&j| (j as usize) < n)
+                .map(|&j| hops[j as usize])
+                .min()
+                .unwrap_or(cap);
+            if best + 1 < hops[i] {
+                hops[i] = best + 1;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    hops
+}
+
+/// The hops of [`interface_hops`] needed for the target volume `w^D 2^(hops - 1)` of a field
+/// to reach its coarsest `outer_spacing^D` from its finest.
+pub fn hop_cap(field: &SpacingField, d: usize) -> u32 {
+    let r = (field.outer_spacing / field.spacing)
+        .max(1.0)
+        .powi(d as i32);
+    r.log2().ceil().max(0.0) as u32 + 1
+}
+
+/// Real gas particles (`gas[mat]`) whose volume exceeds `ratio` times their target volume:
+/// the field's `w(x)^D`, times `2^(hops[i] - 1)` when `hops` are given (the
+/// [`Target::Interface`] rule: the field's own beside another material), at most the
+/// field's coarsest `outer_spacing^D`.
 pub fn candidates<const D: usize>(
     p: &Particles<D>,
     res: &Resolution,
     ratio: f64,
     gas: &[bool],
+    hops: Option<&[u32]>,
 ) -> Vec<usize> {
+    let coarse = res
+        .field
+        .outer_spacing
+        .max(res.field.spacing)
+        .powi(D as i32);
     (0..p.n_real)
         .filter(|&i| {
-            gas.get(p.mat[i] as usize).copied().unwrap_or(false)
-                && p.m[i] > ratio * res.target_volume(&p.x[i]) * p.rho[i]
+            if !gas.get(p.mat[i] as usize).copied().unwrap_or(false) {
+                return false;
+            }
+            let mut target = res.target_volume(&p.x[i]);
+            if let Some(h) = hops {
+                target = (target * f64::powi(2.0, h[i].saturating_sub(1) as i32))
+                    .min(coarse)
+                    .max(target);
+            }
+            p.m[i] > ratio * target * p.rho[i]
         })
         .collect()
 }
@@ -120,7 +211,8 @@ pub fn candidates<const D: usize>(
 /// least half the parent's cube side inside every plane (each daughter a quarter side,
 /// half its spacing, as on a lattice beside a mirror plane), and inside walls by
 /// `wall_margin` more (m; the range of the wall repulsion, which a daughter placed inside
-/// it would feel as a kick). Ghosts are removed (the caller rebuilds them); the fixed
+/// it would feel as a kick). `n0`: the target neighbour count of eq. (20). Ghosts are
+/// removed (the caller rebuilds them); the fixed
 /// particles keep their place after the real ones; new particles get ids from `next_id`
 /// on. Returns the number of particles added.
 pub fn split<const D: usize>(
@@ -128,6 +220,7 @@ pub fn split<const D: usize>(
     which: &[usize],
     planes: &[Plane],
     wall_margin: f64,
+    n0: usize,
     next_id: &mut u32,
 ) -> usize {
     if which.is_empty() {
@@ -143,7 +236,8 @@ pub fn split<const D: usize>(
             let k = pl.axis;
             let wall = matches!(pl.kind, FaceKind::Wall | FaceKind::NoSlip);
             let depth = 2.0 * q + if wall { wall_margin } else { 0.0 };
-            if pl.depth(c[k]) < depth {
+            // a lattice cell beside the plane (depth = 2q up to round-off) stays put
+            if pl.depth(c[k]) < depth * (1.0 - 1e-9) {
                 c[k] = if pl.upper {
                     pl.pos - depth
                 } else {
@@ -152,7 +246,7 @@ pub fn split<const D: usize>(
             }
         }
         let m = p.m[i] / n_daughters as f64;
-        let h = 0.5 * p.h[i];
+        let h = crate::physics::kernel::initial_h(D, n0, m, p.rho[i]);
         for d in 0..n_daughters {
             let mut x = c;
             for (k, xk) in x.iter_mut().enumerate() {

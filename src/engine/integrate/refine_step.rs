@@ -26,7 +26,16 @@ impl<const D: usize> Simulation<D> {
             self.counters.particles_initial = p.n_real as u64;
         }
         let gas = self.gas_materials();
-        let mut which = refine::candidates(p, res, self.refine.ratio, &gas);
+        // the fine field alone first: no candidate there, none with the interface rule either
+        let mut which = refine::candidates(p, res, self.refine.ratio, &gas, None);
+        if which.is_empty() {
+            return;
+        }
+        if self.refine.target == refine::Target::Interface {
+            let cap = refine::hop_cap(&res.field, D);
+            let hops = refine::interface_hops(p, &self.neighbours, cap);
+            which = refine::candidates(p, res, self.refine.ratio, &gas, Some(&hops));
+        }
         if which.is_empty() {
             return;
         }
@@ -42,11 +51,16 @@ impl<const D: usize> Simulation<D> {
         }
         let mut next_id = p.id[..p.n_fixed_end].iter().copied().max().unwrap_or(0) + 1;
         let margin = self.wall.range();
+        let n0 = self
+            .smoothing
+            .neighbours
+            .unwrap_or_else(|| crate::physics::kernel::default_neighbours(D));
         refine::split(
             &mut self.particles,
             &which,
             &self.planes,
             margin,
+            n0,
             &mut next_id,
         );
         self.counters.splits += which.len() as u64;

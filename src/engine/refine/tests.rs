@@ -32,7 +32,8 @@ fn totals(p: &Particles<2>) -> [f64; 7] {
 
 /// Splitting conserves mass, momentum, kinetic and internal energy and the centre of
 /// mass to round-off, keeps the fixed block after the real one with its identity, and
-/// the daughters tile the parent's volume with half its `h`.
+/// the daughters tile the parent's volume with the `h` of eq. (20) for their volume
+/// (`h = sqrt(N0 V / (4 pi))`: `N0` volumes fill the support of radius `2h`).
 #[test]
 fn split_conserves_mass_momentum_energy_and_tiles_the_parent() {
     let real = [seed([0.3, 0.3], 0.04, 1.0), seed([0.1, 0.2], 1e-4, 1.0)];
@@ -40,7 +41,7 @@ fn split_conserves_mass_momentum_energy_and_tiles_the_parent() {
     let mut p = Particles::from_seeds(&real, &fixed);
     let before = totals(&p);
     let mut next = 3;
-    let added = split(&mut p, &[0], &[], 0.0, &mut next);
+    let added = split(&mut p, &[0], &[], 0.0, 21, &mut next);
     assert_eq!(added, 3);
     assert_eq!((p.n_real, p.n_fixed_end, p.len()), (5, 6, 6));
     let after = totals(&p);
@@ -59,7 +60,8 @@ fn split_conserves_mass_momentum_energy_and_tiles_the_parent() {
         // the parent's volume 0.04 m^2 (side 0.2) in four 0.1 x 0.1 cells
         assert!(((p.x[i][0] - 0.3).abs() - 0.05).abs() < 1e-12);
         assert!(((p.x[i][1] - 0.3).abs() - 0.05).abs() < 1e-12);
-        assert_eq!(p.h[i], 0.01);
+        let h = (21.0 * 0.01 / (4.0 * std::f64::consts::PI)).sqrt();
+        assert!((p.h[i] / h - 1.0).abs() < 1e-14, "h {}", p.h[i]);
         assert_eq!((p.rho[i], p.e[i], p.v[i]), (1.0, 2.5e5, [3.0, -4.0]));
     }
     let mut ids = p.id.clone();
@@ -86,7 +88,7 @@ fn daughters_stay_inside_the_planes() {
             kind: FaceKind::Wall,
         },
     ];
-    split(&mut p, &[0], &planes, 0.01, &mut 1);
+    split(&mut p, &[0], &planes, 0.01, 21, &mut 1);
     for x in &p.x {
         // quarter side 0.05: at least 0.05 from x = 0, 0.06 below y = 0.5
         assert!(x[0] >= 0.05 - 1e-12 && x[1] <= 0.44 + 1e-12, "{x:?}");
@@ -116,8 +118,63 @@ fn candidates_exceed_the_target_volume_of_the_field() {
         seed([0.05, 0.01], 1.5e-4, 1.0),
     ];
     let mut p = Particles::from_seeds(&seeds, &[]);
-    assert_eq!(candidates(&p, &res, 2.0, &[true]), vec![0]);
-    assert!(candidates(&p, &res, 2.0, &[false]).is_empty());
+    assert_eq!(candidates(&p, &res, 2.0, &[true], None), vec![0]);
+    assert!(candidates(&p, &res, 2.0, &[false], None).is_empty());
     p.rho[2] = 0.5; // expanded: 3e-4 m^2
-    assert_eq!(candidates(&p, &res, 2.0, &[true]), vec![0, 2]);
+    assert_eq!(candidates(&p, &res, 2.0, &[true], None), vec![0, 2]);
+}
+
+/// The hops from an interface are the graph distance over the neighbour lists: on a
+/// square lattice whose supports reach only the four nearest particles, the column index
+/// from a column of another material, capped; and the interface rule's target doubles per
+/// hop beyond the first.
+#[test]
+fn interface_hops_count_lattice_columns_from_the_other_material() {
+    use crate::engine::neighbors::{cell_size, Grid, NeighbourList};
+    let w = 0.01;
+    let mut seeds = Vec::new();
+    for a in 0..12 {
+        for b in 0..3 {
+            let mut s = seed([a as f64 * w, b as f64 * w], w * w, 1.0);
+            s.h = 0.6 * w; // 2h = 1.2 w: the four nearest only
+            s.mat = if a == 0 { 1 } else { 0 };
+            seeds.push(s);
+        }
+    }
+    let p = Particles::from_seeds(&seeds, &[]);
+    let grid = Grid::build(&p.x, cell_size(&p.h));
+    let mut nl = NeighbourList::default();
+    nl.rebuild(&grid, &p.x, &p.h, p.n_real);
+    let gas = [true, false];
+    let hops = interface_hops(&p, &nl, 5);
+    for i in 0..p.n_real {
+        let column = (p.x[i][0] / w).round() as u32;
+        // the liquid column touches the gas: one hop, as the gas beside it
+        assert_eq!(hops[i], column.clamp(1, 5), "particle at {:?}", p.x[i]);
+    }
+    // field 0.01 everywhere up to a coarsest 0.02: targets 1e-4 beside the liquid, then
+    // 2e-4, then the coarsest 4e-4; hop_cap reaches it
+    let res = Resolution {
+        field: SpacingField {
+            spacing: w,
+            core: 1.0,
+            outer: 2.0,
+            outer_spacing: 2.0 * w,
+        },
+        origin: vec![0.0, 0.0],
+    };
+    assert_eq!(hop_cap(&res.field, 2), 3);
+    let mut p = p;
+    for i in 0..p.n_real {
+        p.m[i] = 3.5e-4; // volume 3.5e-4: above 2 x 1e-4 and 2 x 2e-4 but not 2 x 4e-4
+    }
+    let which = candidates(&p, &res, 2.0, &gas, Some(&hops));
+    let columns: Vec<u32> = which
+        .iter()
+        .map(|&i| (p.x[i][0] / w).round() as u32)
+        .collect();
+    assert_eq!(columns, vec![1, 1, 1]);
+    p.m.iter_mut().for_each(|m| *m = 2.5e-4);
+    let which = candidates(&p, &res, 2.0, &gas, Some(&hops));
+    assert_eq!(which.len(), 3, "only beside the liquid: {which:?}");
 }
