@@ -5,6 +5,7 @@
 use blastsph::exact::riemann::{Primitive, RiemannProblem, StiffGas};
 use blastsph::job::run::RunReport;
 use blastsph::measure::summary::Verification;
+use blastsph::physics::eos::EquationOfState;
 use blastsph::setup::case::CaseSource;
 
 mod common;
@@ -278,4 +279,102 @@ p = 1e6
         );
         assert!(dev < 0.015, "density {density}: pressure deviation {dev}");
     }
+}
+
+/// Products (JWL, 100 kg/m^3), air (1 kg/m^3) and water (1000 kg/m^3) side by side at
+/// 5e6 Pa (the settled chamber's pressure) in a `D`-dimensional box of symmetry planes
+/// (mass ratio 1000 across the air-water interface), for at least 1000 steps: every
+/// particle stays within 1 % of the common pressure and at rest to 1e-3 of the air's
+/// sound speed. Twice: all three on one
+/// spacing, and the two gases at twice the water's spacing with splitting on, so that
+/// every gas particle is split once before the first step into daughters of the water's
+/// volume (`refine.spacing` = the water's spacing). (1 % of the pressure is a density
+/// strain of 2e-5 in the water.)
+fn three_materials_at_one_pressure<const D: usize>(split: bool) {
+    let (w, len, across) = if D == 2 {
+        (0.01, 0.2, 0.2)
+    } else {
+        (0.0125, 0.1, 0.05)
+    };
+    let vec = |x: f64, y: f64| {
+        let mut v = vec![format!("{x}"), format!("{y}")];
+        if D == 3 {
+            v.push(format!("{y}"));
+        }
+        format!("[{}]", v.join(", "))
+    };
+    let mut faces = vec!["x_min = \"symmetry\"", "x_max = \"symmetry\""];
+    faces.extend(["y_min = \"symmetry\"", "y_max = \"symmetry\""]);
+    if D == 3 {
+        faces.extend(["z_min = \"symmetry\"", "z_max = \"symmetry\""]);
+    }
+    let mut text = format!(
+        "name = \"three\"\ndimension = {D}\n[domain]\nmin = {}\nmax = {}\nfaces = {{ {} }}\n\
+         [time]\nend = 2e-3\n[particles]\nspacing = {w}\n",
+        vec(0.0, 0.0),
+        vec(3.0 * len, across),
+        faces.join(", ")
+    );
+    let gas_spacing = if split { 2.0 * w } else { w };
+    for (k, (mat, rho, spacing)) in [
+        ("tnt", 100.0, gas_spacing),
+        ("air", 1.0, gas_spacing),
+        ("water", 1000.0, w),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        text += &format!(
+            "[[regions]]\nname = \"{mat}\"\nmaterial = \"{mat}\"\nshape = {{ type = \"box\", \
+             min = {}, max = {} }}\nrho = {rho}\np = 5e6\nspacing = {spacing}\n",
+            vec(k as f64 * len, 0.0),
+            vec((k + 1) as f64 * len, across)
+        );
+    }
+    let spacing = format!("refine.spacing={w}");
+    let set: Vec<&str> = if split {
+        vec!["refine.split=true", &spacing]
+    } else {
+        vec![]
+    };
+    let r = run_case::<D>("three", Some(&text), &set);
+    let p = &r.sim.particles;
+    let c_air = (1.4f64 * 5e6).sqrt();
+    let per_gas = (len / w).round() as usize * ((across / w).round() as usize).pow(D as u32 - 1);
+    let gas = p.mat[..p.n_real]
+        .iter()
+        .filter(|&&m| r.sim.materials[m as usize].eos.is_gas())
+        .count();
+    assert_eq!(gas, 2 * per_gas, "gas particles at the water's volume");
+    if split {
+        assert_eq!(r.summary.counters.splits as usize, (2 * per_gas) >> D);
+    }
+    let dev = (0..p.n_real)
+        .map(|i| (p.p[i] / 5e6 - 1.0).abs())
+        .fold(0.0, f64::max);
+    let v = (0..p.n_real)
+        .map(|i| p.v[i].iter().map(|x| x * x).sum::<f64>().sqrt())
+        .fold(0.0, f64::max);
+    println!(
+        "three materials {D}D, split {split}: {} steps, pressure within {:.3} %, speeds below \
+         {:.2e} of the air's sound speed",
+        r.summary.steps,
+        100.0 * dev,
+        v / c_air
+    );
+    assert!(r.summary.steps >= 1000, "{} steps", r.summary.steps);
+    assert!(dev < 0.01, "pressure deviation {dev}");
+    assert!(v < 1e-3 * c_air, "largest speed {v} m/s");
+}
+
+#[test]
+fn products_air_and_water_stay_at_one_pressure_2d() {
+    three_materials_at_one_pressure::<2>(false);
+    three_materials_at_one_pressure::<2>(true);
+}
+
+#[test]
+fn products_air_and_water_stay_at_one_pressure_3d() {
+    three_materials_at_one_pressure::<3>(false);
+    three_materials_at_one_pressure::<3>(true);
 }

@@ -34,7 +34,8 @@ pub enum SmoothingMode {
 #[serde(default, deny_unknown_fields)]
 pub struct SmoothingParams {
     pub mode: SmoothingMode,
-    /// Target neighbour count `N0` (self included); not given: the paper's 5, 21, 57.
+    /// Target neighbour count `N0` (self included); not given: 5, 21, 81
+    /// ([`crate::physics::kernel::default_neighbours`]).
     pub neighbours: Option<usize>,
     /// Relative tolerance on the neighbour count (paper: 0.05).
     pub tolerance: f64,

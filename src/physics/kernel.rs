@@ -128,12 +128,20 @@ pub fn root_d(x: f64, d: usize) -> f64 {
     }
 }
 
-/// Default target neighbour count `N0` (self included) of section 4.4: 5, 21, 57.
+/// Default target neighbour count `N0` (self included): the paper's 5 and 21 (section 4.4)
+/// in 1D and 2D, and 81 in 3D instead of its 57. On a cubic lattice at rest eq. (20) with
+/// 57 gives `h = 1.19` spacings, and the lattice is linearly unstable there: a uniform gas
+/// at rest in a box of symmetry planes grew velocities from round-off to 2 % of its sound
+/// speed within 800 steps, at every Courant number tried down to 0.2 (as Dehnen & Aly
+/// 2012, MNRAS 425, find for the cubic spline at small `h`). It stays at rest for `N0`
+/// between about 66 and 100 (`h = 1.25 - 1.44` spacings); 81 is the lattice count of
+/// that band's middle (`h = 1.34`, near the 2D `1.29`). Pinned by the static-box tests
+/// (tests/multimaterial.rs).
 pub fn default_neighbours(d: usize) -> usize {
     match d {
         1 => 5,
         2 => 21,
-        _ => 57,
+        _ => 81,
     }
 }
 
@@ -215,7 +223,7 @@ mod tests {
 
     #[test]
     fn eq20_gives_the_lattice_neighbour_counts() {
-        // On a unit lattice (m/rho = 1) count sites strictly inside 2 h0: 5, 21, 57.
+        // On a unit lattice (m/rho = 1) count sites strictly inside 2 h0: 5, 21, 81.
         for d in 1..=3usize {
             let n0 = default_neighbours(d);
             let h = initial_h(d, n0, 1.0, 1.0);

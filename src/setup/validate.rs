@@ -304,7 +304,7 @@ impl CaseSource {
                 "smoothing.neighbours",
                 format!(
                     "expected a neighbour count >= 2 (self included; leave the key out for the \
-                     paper's 5, 21, 57), got {}",
+                     defaults 5, 21, 81), got {}",
                     sm.neighbours.unwrap_or(0)
                 ),
             ));
