@@ -166,6 +166,26 @@ pub fn interface_hops<const D: usize>(p: &Particles<D>, nb: &NeighbourList, cap:
     hops
 }
 
+/// Whether each real particle is more than `2^(D+1)` times heavier than a real neighbour
+/// of its own material: more than one split's factor `2^D` (and the layout's variation
+/// within a factor 2) apart. Such a particle is split whatever its volume
+/// ([`candidates`]), so that one material never holds particles two generations apart
+/// side by side: a heavy products particle among daughters 256 times lighter, compressed
+/// and cold, kept 1.4e8 Pa in a settled chamber at 6e6 Pa.
+pub fn heavier_than_neighbours<const D: usize>(p: &Particles<D>, nb: &NeighbourList) -> Vec<bool> {
+    let n = p.n_real;
+    let factor = f64::powi(2.0, D as i32 + 1);
+    (0..n)
+        .map(|i| {
+            nb.listed(i)
+                && nb.of(i).iter().any(|&j| {
+                    let j = j as usize;
+                    j < n && p.mat[j] == p.mat[i] && p.m[i] > factor * p.m[j]
+                })
+        })
+        .collect()
+}
+
 /// The hops of [`interface_hops`] needed for the target volume `w^D 2^(hops - 1)` of a field
 /// to reach its coarsest `outer_spacing^D` from its finest.
 pub fn hop_cap(field: &SpacingField, d: usize) -> u32 {
@@ -178,13 +198,15 @@ pub fn hop_cap(field: &SpacingField, d: usize) -> u32 {
 /// Real gas particles (`gas[mat]`) whose volume exceeds `ratio` times their target volume:
 /// the field's `w(x)^D`, times `2^(hops[i] - 1)` when `hops` are given (the
 /// [`Target::Interface`] rule: the field's own beside another material), at most the
-/// field's coarsest `outer_spacing^D`.
+/// field's coarsest `outer_spacing^D`; and, where `heavy` is given, those it marks
+/// ([`heavier_than_neighbours`]).
 pub fn candidates<const D: usize>(
     p: &Particles<D>,
     res: &Resolution,
     ratio: f64,
     gas: &[bool],
     hops: Option<&[u32]>,
+    heavy: Option<&[bool]>,
 ) -> Vec<usize> {
     let coarse = res
         .field
@@ -195,6 +217,9 @@ pub fn candidates<const D: usize>(
         .filter(|&i| {
             if !gas.get(p.mat[i] as usize).copied().unwrap_or(false) {
                 return false;
+            }
+            if heavy.is_some_and(|h| h[i]) {
+                return true;
             }
             let mut target = res.target_volume(&p.x[i]);
             if let Some(h) = hops {

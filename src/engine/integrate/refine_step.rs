@@ -26,16 +26,20 @@ impl<const D: usize> Simulation<D> {
             self.counters.particles_initial = p.n_real as u64;
         }
         let gas = self.gas_materials();
-        // the fine field alone first: no candidate there, none with the interface rule either
-        let mut which = refine::candidates(p, res, self.refine.ratio, &gas, None);
-        if which.is_empty() {
-            return;
-        }
-        if self.refine.target == refine::Target::Interface {
+        let mut which = if self.refine.target == refine::Target::Interface {
+            let heavy = refine::heavier_than_neighbours(p, &self.neighbours);
+            // the hops only raise the target: none over the field's, none over theirs
+            let over_field =
+                refine::candidates(p, res, self.refine.ratio, &gas, None, Some(&heavy));
+            if over_field.is_empty() {
+                return;
+            }
             let cap = refine::hop_cap(&res.field, D);
             let hops = refine::interface_hops(p, &self.neighbours, cap);
-            which = refine::candidates(p, res, self.refine.ratio, &gas, Some(&hops));
-        }
+            refine::candidates(p, res, self.refine.ratio, &gas, Some(&hops), Some(&heavy))
+        } else {
+            refine::candidates(p, res, self.refine.ratio, &gas, None, None)
+        };
         if which.is_empty() {
             return;
         }

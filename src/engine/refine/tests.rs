@@ -118,10 +118,10 @@ fn candidates_exceed_the_target_volume_of_the_field() {
         seed([0.05, 0.01], 1.5e-4, 1.0),
     ];
     let mut p = Particles::from_seeds(&seeds, &[]);
-    assert_eq!(candidates(&p, &res, 2.0, &[true], None), vec![0]);
-    assert!(candidates(&p, &res, 2.0, &[false], None).is_empty());
+    assert_eq!(candidates(&p, &res, 2.0, &[true], None, None), vec![0]);
+    assert!(candidates(&p, &res, 2.0, &[false], None, None).is_empty());
     p.rho[2] = 0.5; // expanded: 3e-4 m^2
-    assert_eq!(candidates(&p, &res, 2.0, &[true], None), vec![0, 2]);
+    assert_eq!(candidates(&p, &res, 2.0, &[true], None, None), vec![0, 2]);
 }
 
 /// The hops from an interface are the graph distance over the neighbour lists: on a
@@ -168,13 +168,41 @@ fn interface_hops_count_lattice_columns_from_the_other_material() {
     for i in 0..p.n_real {
         p.m[i] = 3.5e-4; // volume 3.5e-4: above 2 x 1e-4 and 2 x 2e-4 but not 2 x 4e-4
     }
-    let which = candidates(&p, &res, 2.0, &gas, Some(&hops));
+    let which = candidates(&p, &res, 2.0, &gas, Some(&hops), None);
     let columns: Vec<u32> = which
         .iter()
         .map(|&i| (p.x[i][0] / w).round() as u32)
         .collect();
     assert_eq!(columns, vec![1, 1, 1]);
     p.m.iter_mut().for_each(|m| *m = 2.5e-4);
-    let which = candidates(&p, &res, 2.0, &gas, Some(&hops));
+    let which = candidates(&p, &res, 2.0, &gas, Some(&hops), None);
     assert_eq!(which.len(), 3, "only beside the liquid: {which:?}");
+}
+
+/// A particle more than `2^(D+1)` times heavier than a neighbour of its own material is
+/// marked, whatever the other materials beside it weigh; particles out of range are not
+/// neighbours.
+#[test]
+fn heavy_particles_are_marked_against_their_own_material_only() {
+    use crate::engine::neighbors::{cell_size, Grid, NeighbourList};
+    let mk = |x: f64, m: f64, mat: u16| {
+        let mut s = seed([x, 0.0], m, 1.0);
+        s.h = 0.01;
+        s.mat = mat;
+        s
+    };
+    let seeds = [
+        mk(0.0, 9.0, 0),  // 9 x its neighbour of material 0: marked
+        mk(0.01, 1.0, 0), // lighter
+        mk(0.02, 1e-3, 1),
+        mk(0.5, 100.0, 0),  // far from every other particle
+        mk(0.51, 1e3, 1),   // heavy beside another material only
+        mk(0.52, 200.0, 1), // 5 x lighter: not enough
+    ];
+    let p = Particles::from_seeds(&seeds, &[]);
+    let grid = Grid::build(&p.x, cell_size(&p.h));
+    let mut nl = NeighbourList::default();
+    nl.rebuild(&grid, &p.x, &p.h, p.n_real);
+    let heavy = heavier_than_neighbours(&p, &nl);
+    assert_eq!(heavy, vec![true, false, false, false, false, false]);
 }
