@@ -1,19 +1,18 @@
 //! Volume-adaptive gas: a gas particle whose volume `V_i = m_i / rho_i` has grown beyond
-//! `ratio` times its target volume (from the layout's spacing field [`SpacingField`],
-//! by the rule [`Target`]), or that is far heavier than a neighbour of its own material
-//! ([`heavier_than_neighbours`]), is replaced by `2^D` daughters (Feldman & Bonet 2007, Int. J. Numer.
-//! Meth. Eng. 72; Vacondio et al. 2013, Comput. Methods Appl. Mech. Eng. 256: the ideas,
-//! not their patterns). So a gas keeps the resolution of the layout as it expands, and
-//! particles side by side keep similar volumes whatever their materials (docs/chamber.md
-//! section 2, docs/multimaterial.md).
+//! `ratio` times its target volume (from the layout's spacing field [`SpacingField`], by
+//! the rule [`Target`]), or that is far heavier than a neighbour of its own material
+//! ([`heavier_than_neighbours`]), is replaced by `2^D` daughters (Feldman & Bonet 2007,
+//! Int. J. Numer. Meth. Eng. 72; Vacondio et al. 2013, Comput. Methods Appl. Mech. Eng.
+//! 256: the ideas, not their patterns). So a gas keeps the resolution of the layout as it
+//! expands, and particles side by side keep similar volumes whatever their materials
+//! (docs/chamber.md section 2, docs/multimaterial.md).
 //!
 //! The daughters sit at the centres of the `2^D` sub-cubes of the cube of volume `V_i`
 //! around the parent, each with mass `m_i / 2^D`, the `h` of eq. (20) for that mass, and
-//! the parent's velocity,
-//! density, specific internal energy and burn time. Dividing by a power of two is exact in
-//! floating point, so mass, momentum, kinetic and internal energy are conserved to the
-//! last bit of each product, and the centre of mass too unless a boundary plane is nearer
-//! than the pattern allows (it is then shifted inside, [`split`]).
+//! the parent's velocity, density, specific internal energy and burn time. Dividing by a
+//! power of two is exact in floating point, so mass, momentum, kinetic and internal energy
+//! are conserved to the last bit of each product, and the centre of mass too unless a
+//! boundary plane is nearer than the pattern allows (it is then shifted inside, [`split`]).
 
 use crate::engine::boundary::{FaceKind, Plane};
 use crate::engine::neighbors::NeighbourList;
